@@ -1,0 +1,29 @@
+# One static library per responsibility, so a change in one area rebuilds (and can break) only
+# that area and the ones that depend on it. Data flows scene → model → kernel → analysis → io.
+function(brisance_area name)
+  cmake_parse_arguments(A "" "" "DEPS" ${ARGN})
+  file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${name}/*.cpp)
+  add_library(brisance_${name} STATIC ${srcs})
+  target_include_directories(brisance_${name} PUBLIC ${PROJECT_SOURCE_DIR})
+  target_link_libraries(brisance_${name} PUBLIC ${A_DEPS})
+endfunction()
+
+brisance_area(common DEPS Eigen3::Eigen nlohmann_json::nlohmann_json)
+target_compile_definitions(brisance_common PUBLIC
+  BRISANCE_VERSION="${PROJECT_VERSION}" BRISANCE_GIT_COMMIT="${BRISANCE_GIT_COMMIT}")
+brisance_area(analysis DEPS brisance_common Eigen3::Eigen Boost::headers)
+brisance_area(model DEPS brisance_common)
+brisance_area(scene DEPS brisance_model)
+brisance_area(kernel DEPS brisance_model OpenMP::OpenMP_CXX)
+brisance_area(loads DEPS brisance_kernel)
+target_include_directories(brisance_common PUBLIC ${VALIJSON_INCLUDE_DIR})
+brisance_area(io DEPS brisance_common brisance_analysis brisance_model)
+brisance_area(api DEPS brisance_io brisance_scene brisance_kernel brisance_loads brisance_analysis)
+target_compile_definitions(brisance_io PUBLIC BRISANCE_SCHEMA_DIR="${PROJECT_SOURCE_DIR}/schemas")
+
+add_library(brisance_engine INTERFACE)
+target_link_libraries(brisance_engine INTERFACE brisance_api)
+
+file(GLOB app_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/apps/*.cpp)
+add_executable(brisance ${app_srcs})
+target_link_libraries(brisance PRIVATE brisance_engine brisance_server)
