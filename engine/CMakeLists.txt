@@ -18,11 +18,22 @@ brisance_area(kernel DEPS brisance_model OpenMP::OpenMP_CXX)
 brisance_area(loads DEPS brisance_kernel)
 target_include_directories(brisance_common PUBLIC ${VALIJSON_INCLUDE_DIR})
 brisance_area(io DEPS brisance_common brisance_analysis brisance_model)
+# io: embedded schemas — compiled into brisance_io so the binary validates from any directory.
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
+  ${PROJECT_SOURCE_DIR}/schemas/job.schema.json ${PROJECT_SOURCE_DIR}/schemas/result.schema.json)
+file(READ ${PROJECT_SOURCE_DIR}/schemas/job.schema.json BRISANCE_JOB_SCHEMA)
+file(READ ${PROJECT_SOURCE_DIR}/schemas/result.schema.json BRISANCE_RESULT_SCHEMA)
+configure_file(${CMAKE_CURRENT_SOURCE_DIR}/io/embedded_schemas.cpp.in
+               ${CMAKE_CURRENT_BINARY_DIR}/io/embedded_schemas.cpp @ONLY)
+target_sources(brisance_io PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/io/embedded_schemas.cpp)
+# end io: embedded schemas
 brisance_area(api DEPS brisance_io brisance_scene brisance_kernel brisance_loads brisance_analysis)
 target_compile_definitions(brisance_io PUBLIC BRISANCE_SCHEMA_DIR="${PROJECT_SOURCE_DIR}/schemas")
 
+brisance_area(verify DEPS brisance_api)
+
 add_library(brisance_engine INTERFACE)
-target_link_libraries(brisance_engine INTERFACE brisance_api)
+target_link_libraries(brisance_engine INTERFACE brisance_api brisance_verify)
 
 file(GLOB app_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/apps/*.cpp)
 add_executable(brisance ${app_srcs})

@@ -1,0 +1,30 @@
+#pragma once
+// The energy accounts of a run (DESIGN §3.5). The balance
+//   kinetic + elastic + contact + dissipated + broken − external work
+// stays constant for a correct run; its drift relative to the energy scale is the error.
+#include <nlohmann/json.hpp>
+
+namespace brisance {
+
+struct EnergyAccount {
+  double kinetic_translational_J = 0;
+  double kinetic_rotational_J = 0;
+  double beam_elastic_J = 0;
+  double contact_J = 0;
+  double damping_dissipated_J = 0;   ///< mass-proportional damping
+  double contact_dissipated_J = 0;   ///< contact dashpots and friction
+  double broken_beams_J = 0;         ///< elastic energy held by beams when they broke
+  double external_work_J = 0;
+  double balance_error = 0;          ///< |total − total₀| / energy scale
+
+  double mechanical_J() const {
+    return kinetic_translational_J + kinetic_rotational_J + beam_elastic_J + contact_J;
+  }
+  double total_J() const {
+    return mechanical_J() + damping_dissipated_J + contact_dissipated_J + broken_beams_J -
+           external_work_J;
+  }
+  nlohmann::json to_json() const;
+};
+
+}  // namespace brisance

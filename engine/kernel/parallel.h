@@ -1,0 +1,39 @@
+#pragma once
+// Work split into fixed-size blocks run as OpenMP tasks. The block partition depends only on
+// the problem size, never on the thread count, and partial sums are combined in block order,
+// so every reduction gives bit-identical results for any number of threads.
+#include <algorithm>
+#include <cstddef>
+#include <vector>
+
+namespace brisance {
+
+inline constexpr std::size_t kBlock = 4096;
+
+/// Calls f(begin, end) for consecutive blocks of [0, n), in parallel (taskloop over blocks).
+template <class F>
+void for_blocks(std::size_t n, F&& f, std::size_t block = kBlock) {
+  const std::size_t nb = (n + block - 1) / block;
+  if (nb <= 1) {
+    if (n) f(std::size_t{0}, n);
+    return;
+  }
+#pragma omp parallel
+#pragma omp single
+#pragma omp taskloop grainsize(1)
+  for (std::size_t b = 0; b < nb; ++b) f(b * block, std::min(n, (b + 1) * block));
+}
+
+/// Sum of f(begin, end) over the blocks of [0, n), added in block order.
+template <class F>
+double blocked_sum(std::size_t n, F&& f, std::size_t block = kBlock) {
+  const std::size_t nb = (n + block - 1) / block;
+  std::vector<double> partial(nb, 0.0);
+  for_blocks(
+      n, [&](std::size_t b0, std::size_t b1) { partial[b0 / block] = f(b0, b1); }, block);
+  double s = 0;
+  for (double p : partial) s += p;
+  return s;
+}
+
+}  // namespace brisance

@@ -1,0 +1,60 @@
+#include "engine/kernel/run_loop.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+namespace brisance {
+
+const char* to_string(RunStatus s) {
+  switch (s) {
+    case RunStatus::completed: return "completed";
+    case RunStatus::unstable: return "unstable";
+    case RunStatus::non_finite: return "non_finite";
+    case RunStatus::cancelled: return "cancelled";
+  }
+  return "?";
+}
+
+RunOutcome run_until(Simulation& sim, const RunLoopSettings& s) {
+  RunOutcome out;
+  // Round so that t_end is reached within half a step, whatever the floating-point sum does.
+  const auto total = static_cast<std::uint64_t>(std::llround(s.t_end_s / sim.dt_s()));
+  const std::uint64_t every = std::max<std::uint64_t>(1, s.check_every_steps);
+  auto check = [&]() -> bool {
+    if (!sim.state_finite()) {
+      out.status = RunStatus::non_finite;
+      std::ostringstream m;
+      m << "instability: non-finite position or velocity at step " << sim.steps() << " (t = "
+        << sim.time_s() * 1e6 << " us); the time step is too large or the load is singular";
+      out.reason = m.str();
+      return false;
+    }
+    out.energy = sim.energy();
+    out.max_balance_error = std::max(out.max_balance_error, out.energy.balance_error);
+    if (!(out.energy.balance_error <= s.max_energy_error)) {
+      out.status = RunStatus::unstable;
+      std::ostringstream m;
+      m << "instability: energy balance error " << out.energy.balance_error
+        << " exceeds run.max_energy_error = " << s.max_energy_error << " at step " << sim.steps()
+        << " (t = " << sim.time_s() * 1e6 << " us)";
+      out.reason = m.str();
+      return false;
+    }
+    if (s.on_check && !s.on_check(sim, out.energy)) {
+      out.status = RunStatus::cancelled;
+      out.reason = "cancelled";
+      return false;
+    }
+    return true;
+  };
+  if (sim.steps() == 0) sim.start();
+  if (!check()) return out;
+  while (sim.steps() < total) {
+    sim.step();
+    if ((sim.steps() % every == 0 || sim.steps() == total) && !check()) return out;
+  }
+  return out;
+}
+
+}  // namespace brisance

@@ -1,0 +1,170 @@
+#include "engine/kernel/simulation.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "engine/common/error.h"
+#include "engine/kernel/parallel.h"
+
+namespace brisance {
+
+namespace {
+double min_diameter(const ParticleStore& p) {
+  double r = 0;
+  for (double x : p.radius) r = (r == 0 || x < r) ? x : r;
+  return 2 * r;
+}
+}  // namespace
+
+Simulation::Simulation(Model& model, const SimulationSettings& settings)
+    : model_(model),
+      settings_(settings),
+      contacts_(ContactParameters::from(model.material, min_diameter(model.particles)),
+                settings.neighbor_skin_m > 0 ? settings.neighbor_skin_m
+                                             : 0.2 * min_diameter(model.particles)) {
+  if (!(settings_.dt_s > 0)) throw RunError("Simulation: time step must be positive");
+  adj_.build(model_.particles.size(), model_.beams);
+}
+
+void Simulation::add_load(std::unique_ptr<Load> load) { loads_.push_back(std::move(load)); }
+
+void Simulation::compute_forces() {
+  const BeamPassStats s = compute_beam_pass(model_, beam_results_, settings_.fracture && started_);
+  broken_total_ += s.newly_broken;
+  broken_since_compact_ += s.newly_broken;
+  broken_energy_J_ += s.broken_energy_J;
+  gather_beam_loads(model_, adj_, beam_results_);
+  double power = 0;
+  if (settings_.contacts) power = contacts_.add_forces(model_, adj_).dissipated_power_W;
+  if (started_) contact_dissipated_J_ += 0.5 * (last_contact_power_W_ + power) * settings_.dt_s;
+  last_contact_power_W_ = power;
+  for (auto& l : loads_) l->apply(time_s_, model_.particles);
+}
+
+void Simulation::start() {
+  compute_forces();
+  started_ = true;
+  const EnergyAccount e = energy();
+  initial_total_J_ = e.total_J();
+  energy_scale_J_ = std::max(e.mechanical_J(), 0.0);
+}
+
+double Simulation::kick(double factor) {
+  // factor > 0: first half kick (damp, then kick); factor < 0 marks the second (kick, then damp).
+  ParticleStore& p = model_.particles;
+  const double h = 0.5 * settings_.dt_s;
+  const double c = model_.material.damping_per_s;
+  const double g = std::exp(-c * h);
+  const bool first = factor > 0;
+  return blocked_sum(p.size(), [&](std::size_t b0, std::size_t b1) {
+    double lost = 0;
+    for (std::size_t i = b0; i < b1; ++i) {
+      const double im = p.inv_mass[i], ii = p.inv_inertia[i];
+      if (im == 0) {
+        p.vx[i] = p.vy[i] = p.vz[i] = 0;
+      }
+      if (ii == 0) {
+        p.wx[i] = p.wy[i] = p.wz[i] = 0;
+      }
+      if (im == 0 && ii == 0) continue;
+      if (c > 0 && first) {
+        const double v2 = p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i] + p.vz[i] * p.vz[i];
+        const double w2 = p.wx[i] * p.wx[i] + p.wy[i] * p.wy[i] + p.wz[i] * p.wz[i];
+        lost += 0.5 * (1 - g * g) * ((im > 0 ? v2 / im : 0) + (ii > 0 ? w2 / ii : 0));
+        p.vx[i] *= g; p.vy[i] *= g; p.vz[i] *= g;
+        p.wx[i] *= g; p.wy[i] *= g; p.wz[i] *= g;
+      }
+      p.vx[i] += h * im * p.fx[i]; p.vy[i] += h * im * p.fy[i]; p.vz[i] += h * im * p.fz[i];
+      p.wx[i] += h * ii * p.tx[i]; p.wy[i] += h * ii * p.ty[i]; p.wz[i] += h * ii * p.tz[i];
+      if (c > 0 && !first) {
+        const double v2 = p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i] + p.vz[i] * p.vz[i];
+        const double w2 = p.wx[i] * p.wx[i] + p.wy[i] * p.wy[i] + p.wz[i] * p.wz[i];
+        lost += 0.5 * (1 - g * g) * ((im > 0 ? v2 / im : 0) + (ii > 0 ? w2 / ii : 0));
+        p.vx[i] *= g; p.vy[i] *= g; p.vz[i] *= g;
+        p.wx[i] *= g; p.wy[i] *= g; p.wz[i] *= g;
+      }
+    }
+    return lost;
+  });
+}
+
+void Simulation::drift() {
+  ParticleStore& p = model_.particles;
+  const double dt = settings_.dt_s;
+  for_blocks(p.size(), [&](std::size_t b0, std::size_t b1) {
+    for (std::size_t i = b0; i < b1; ++i) {
+      p.px[i] += dt * p.vx[i];
+      p.py[i] += dt * p.vy[i];
+      p.pz[i] += dt * p.vz[i];
+      const Vec3 w{p.wx[i], p.wy[i], p.wz[i]};
+      if (w.x == 0 && w.y == 0 && w.z == 0) continue;
+      // World-frame angular velocity: q ← exp(Δt ω) ⊗ q, renormalized against drift.
+      const Quat q = normalized(quat_from_rotation_vector(dt * w) * p.orientation(i));
+      p.set_orientation(i, q);
+    }
+  });
+}
+
+void Simulation::compact_beams() {
+  model_.beams.compact();
+  adj_.build(model_.particles.size(), model_.beams);
+  beam_results_.resize(model_.beams.size());
+  broken_since_compact_ = 0;
+}
+
+void Simulation::step() {
+  if (!started_) start();
+  damping_dissipated_J_ += kick(+1);
+  drift();
+  time_s_ += settings_.dt_s;
+  ++steps_;
+  compute_forces();
+  damping_dissipated_J_ += kick(-1);
+  // Compaction renumbers beams, so it happens between steps, when no per-beam result is live.
+  if (settings_.compact_every_steps > 0 && steps_ % settings_.compact_every_steps == 0 &&
+      broken_since_compact_ > 0)
+    compact_beams();
+}
+
+EnergyAccount Simulation::energy() {
+  const ParticleStore& p = model_.particles;
+  EnergyAccount e;
+  const std::size_t n = p.size();
+  e.kinetic_translational_J = blocked_sum(n, [&](std::size_t b0, std::size_t b1) {
+    double s = 0;
+    for (std::size_t i = b0; i < b1; ++i)
+      if (p.inv_mass[i] > 0)
+        s += 0.5 * (p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i] + p.vz[i] * p.vz[i]) / p.inv_mass[i];
+    return s;
+  });
+  e.kinetic_rotational_J = blocked_sum(n, [&](std::size_t b0, std::size_t b1) {
+    double s = 0;
+    for (std::size_t i = b0; i < b1; ++i)
+      if (p.inv_inertia[i] > 0)
+        s += 0.5 * (p.wx[i] * p.wx[i] + p.wy[i] * p.wy[i] + p.wz[i] * p.wz[i]) / p.inv_inertia[i];
+    return s;
+  });
+  e.beam_elastic_J = beam_elastic_energy(model_);
+  e.contact_J = settings_.contacts ? contacts_.elastic_energy(model_, adj_) : 0.0;
+  e.damping_dissipated_J = damping_dissipated_J_;
+  e.contact_dissipated_J = contact_dissipated_J_;
+  e.broken_beams_J = broken_energy_J_;
+  for (const auto& l : loads_) e.external_work_J += l->work_J();
+  if (started_) {
+    // The scale is what was put in (initial energy, external work), never the current
+    // mechanical energy: a diverging run must not grow its own yardstick.
+    energy_scale_J_ = std::max(energy_scale_J_, std::abs(e.external_work_J));
+    const double scale = energy_scale_J_ > 0 ? energy_scale_J_ : 1.0;
+    e.balance_error = std::abs(e.total_J() - initial_total_J_) / scale;
+  }
+  return e;
+}
+
+bool Simulation::state_finite() const {
+  const ParticleStore& p = model_.particles;
+  double s = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) s += p.px[i] + p.py[i] + p.pz[i] + p.vx[i] + p.vy[i] + p.vz[i];
+  return std::isfinite(s);
+}
+
+}  // namespace brisance

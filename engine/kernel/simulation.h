@@ -1,0 +1,75 @@
+#pragma once
+// The time stepper: kick–drift–kick leapfrog (velocity Verlet) for translation and rotation,
+// with mass-proportional damping applied as an exact exponential decay in each half kick.
+// One step: kick ½ + drift → beam pass (forces, fracture) → gather per particle → contacts →
+// loads → kick ½. The Simulation borrows the Model; it owns the per-beam buffers, adjacency,
+// contacts and energy accounts.
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "engine/kernel/beam_forces.h"
+#include "engine/kernel/contacts.h"
+#include "engine/kernel/energy.h"
+#include "engine/kernel/load.h"
+#include "engine/model/model.h"
+
+namespace brisance {
+
+struct SimulationSettings {
+  double dt_s = 0;
+  bool fracture = true;
+  bool contacts = true;
+  double neighbor_skin_m = 0;    ///< Verlet skin (0: 0.2 d_min)
+  int compact_every_steps = 1000;
+};
+
+class Simulation {
+ public:
+  Simulation(Model& model, const SimulationSettings& settings);
+
+  void add_load(std::unique_ptr<Load> load);
+  /// Call after setting initial velocities and loads: evaluates forces at t = 0 and opens the
+  /// energy accounts (the balance is measured against this state).
+  void start();
+  void step();
+
+  double time_s() const { return time_s_; }
+  std::uint64_t steps() const { return steps_; }
+  std::uint64_t broken_beams() const { return broken_total_; }
+  double dt_s() const { return settings_.dt_s; }
+  const Adjacency& adjacency() const { return adj_; }
+  const Contacts& contacts() const { return contacts_; }
+  Model& model() { return model_; }
+
+  /// Energy accounts at the current step (walks all beams: not for every step).
+  EnergyAccount energy();
+  /// False if any position or velocity is not finite.
+  bool state_finite() const;
+
+ private:
+  void compute_forces();
+  double kick(double factor);  // returns kinetic energy removed by damping in this half kick
+  void drift();
+  void compact_beams();
+
+  Model& model_;
+  SimulationSettings settings_;
+  Adjacency adj_;
+  BeamResults beam_results_;
+  Contacts contacts_;
+  std::vector<std::unique_ptr<Load>> loads_;
+  double time_s_ = 0;
+  std::uint64_t steps_ = 0;
+  std::uint64_t broken_total_ = 0;
+  std::uint64_t broken_since_compact_ = 0;
+  double damping_dissipated_J_ = 0;
+  double contact_dissipated_J_ = 0;
+  double broken_energy_J_ = 0;
+  double last_contact_power_W_ = 0;
+  double initial_total_J_ = 0;
+  double energy_scale_J_ = 0;
+  bool started_ = false;
+};
+
+}  // namespace brisance

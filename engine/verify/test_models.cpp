@@ -1,0 +1,60 @@
+#include "engine/verify/test_models.h"
+
+#include <cmath>
+
+#include "engine/scene/scene_builder.h"
+
+namespace brisance::verify {
+
+Material reference_material() {
+  Material m;
+  m.weak_fraction = 0;
+  return m;
+}
+
+void set_section(Model& m, double width_m) {
+  m.section.E_Pa = m.material.E_Pa;
+  m.section.G_Pa = m.material.G_Pa();
+  m.section.width_m = width_m;
+}
+
+Model two_particles(Vec3 e, double d_m, const Material& mat) {
+  Model m;
+  m.material = mat;
+  m.particles.add({0, 0, 0}, 0.5 * d_m, mat.density_kg_m3);
+  m.particles.add(d_m * e, 0.5 * d_m, mat.density_kg_m3);
+  m.beams.add(0, 1, d_m, e);
+  set_section(m, d_m);
+  return m;
+}
+
+Model chain(std::size_t n, double d_m, const Material& mat) {
+  Model m;
+  m.material = mat;
+  for (std::size_t k = 0; k < n; ++k)
+    m.particles.add({static_cast<double>(k) * d_m, 0, 0}, 0.5 * d_m, mat.density_kg_m3);
+  for (std::size_t k = 0; k + 1 < n; ++k)
+    m.beams.add(static_cast<std::uint32_t>(k), static_cast<std::uint32_t>(k + 1), d_m, {1, 0, 0});
+  set_section(m, d_m);
+  return m;
+}
+
+Model fcc_block(int cells_x, int cells_y, int cells_z, double d_m, const Material& mat,
+                std::uint64_t seed) {
+  const double a_mm = d_m * 1e3 * std::sqrt(2.0);
+  // Half a cell less than whole cells, so the outer layer of sites is not cut by rounding.
+  nlohmann::json scene = {{"kind", "box"},
+                          {"size_mm", {cells_x * a_mm, cells_y * a_mm, cells_z * a_mm}},
+                          {"particle_diameter_mm", d_m * 1e3},
+                          {"particle_diameter_2_mm", 0.0},
+                          {"fraction_2", 0.0},
+                          {"packing", "fcc"},
+                          {"bond_tolerance", 0.05},
+                          {"beam_width_factor", 1.0},
+                          {"diameter_mm", 140.0},
+                          {"length_mm", 280.0},
+                          {"hole_diameter_mm", 0.0}};
+  return build_scene(scene, mat, seed, nullptr);
+}
+
+}  // namespace brisance::verify

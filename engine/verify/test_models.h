@@ -1,0 +1,28 @@
+#pragma once
+// Small hand-built models for the verification cases: two bonded particles, a chain, and FCC
+// blocks built through the scene builder.
+#include <cstdint>
+
+#include <nlohmann/json.hpp>
+
+#include "engine/model/model.h"
+
+namespace brisance::verify {
+
+/// Material of the seed (E = 19.7 GPa, ρ = 2400 kg/m³) without weak beams.
+Material reference_material();
+
+/// Two particles of diameter d joined by one beam along unit direction e, length L0 = d.
+Model two_particles(Vec3 e, double d_m, const Material& mat);
+
+/// n particles on the x axis at spacing d, neighbours joined by beams.
+Model chain(std::size_t n, double d_m, const Material& mat);
+
+/// FCC box of the given cell counts (cube side a = d√2), through build_scene.
+Model fcc_block(int cells_x, int cells_y, int cells_z, double d_m, const Material& mat,
+                std::uint64_t seed = 1);
+
+/// Finalizes section constants for a hand-built model (w = d_min, G from ν).
+void set_section(Model& m, double width_m);
+
+}  // namespace brisance::verify

@@ -1,0 +1,262 @@
+// Dynamic verification: wave speed, objectivity under rigid rotation, energy conservation and
+// the stability limit of the leapfrog.
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <sstream>
+
+#include "engine/api/run_job.h"
+#include "engine/api/verification.h"
+#include "engine/kernel/beam_forces.h"
+#include "engine/kernel/run_loop.h"
+#include "engine/kernel/stable_timestep.h"
+#include "engine/loads/point_force.h"
+#include "engine/verify/cases.h"
+#include "engine/verify/test_models.h"
+
+namespace brisance::verify {
+
+namespace {
+
+Vec3 unit(Vec3 v) { return (1.0 / norm(v)) * v; }
+
+double dt_crit_beams(const Model& m) {
+  Adjacency adj;
+  adj.build(m.particles.size(), m.beams);
+  return stable_timestep(m, adj, 0.0).dt_crit_s;
+}
+
+/// Largest deformation measure over intact beams: |strain|, |θi|, |θj|, |twist|.
+double max_deformation(const Model& m) {
+  double worst = 0;
+  for (std::size_t k = 0; k < m.beams.size(); ++k) {
+    if (!m.beams.intact[k]) continue;
+    const BeamDeformation d = beam_deformation(m.particles, m.beams, k);
+    worst = std::max({worst, std::abs(d.length - m.beams.rest_length[k]) / m.beams.rest_length[k],
+                      norm(d.theta_i), norm(d.theta_j), std::abs(d.twist)});
+  }
+  return worst;
+}
+
+Vec3 centroid(const ParticleStore& p) {
+  Vec3 c;
+  for (std::size_t i = 0; i < p.size(); ++i) c += p.position(i);
+  return (1.0 / p.size()) * c;
+}
+
+}  // namespace
+
+VerificationResult wave_speed() {
+  VerificationResult r = started("wave_speed", "P-wave speed along a 4×4×120-cell FCC bar / analytic, m/s");
+  const double d = 1e-4;
+  Material mat = reference_material();
+  Model m = fcc_block(4, 4, 120, d, mat);
+  ParticleStore& p = m.particles;
+  // Reference: with w = d each beam is an isotropic spring (EA/L = 12EI/L³ = E d), the lattice
+  // has Poisson ratio 0 and uniaxial strain is exact even with free faces, so the long-wave
+  // speed is c² = Σ_beams k_b Δz_b² / Σ m (bulk FCC: c = √(12E/(πρ))).
+  double k_dz2 = 0, mass = 0;
+  for (std::size_t b = 0; b < m.beams.size(); ++b) {
+    const double dz = m.beams.rest_length[b] * m.beams.az[b];
+    k_dz2 += beam_stiffness(m.section, m.beams.rest_length[b], m.beams.stiffness_factor[b]).axial *
+             dz * dz;
+  }
+  double zmin = 1e300, zmax = -1e300;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    mass += p.mass(i);
+    zmin = std::min(zmin, p.pz[i]);
+    zmax = std::max(zmax, p.pz[i]);
+  }
+  const double c_ref = std::sqrt(k_dz2 / mass);
+  const double a = d * std::sqrt(2.0);
+  const double tau = 30 * a / c_ref;  // pulse ≈ 30 cells long: dispersion below 0.2 %
+  std::vector<std::uint32_t> face;
+  for (std::uint32_t i = 0; i < p.size(); ++i)
+    if (p.pz[i] < zmin + 0.25 * a) face.push_back(i);
+  const double F0 = 1e-3;
+  Simulation sim(m, {.dt_s = 0.5 * dt_crit_beams(m), .fracture = false, .contacts = false});
+  sim.add_load(std::make_unique<PointForces>(face, [&](double t, std::size_t) {
+    const double s = t < tau ? std::sin(M_PI * t / tau) : 0.0;
+    return Vec3{0, 0, F0 * s * s};
+  }));
+  sim.start();
+  const double zs[2] = {zmin + 40 * a, zmin + 80 * a};
+  std::vector<std::uint32_t> station[2];
+  for (int s = 0; s < 2; ++s)
+    for (std::uint32_t i = 0; i < p.size(); ++i)
+      if (std::abs(p.pz[i] - zs[s]) < 0.25 * a) station[s].push_back(i);
+  double sum_tv[2] = {0, 0}, sum_v[2] = {0, 0};
+  const double t_stop = (80 * a) / c_ref + tau + 10 * a / c_ref;
+  while (sim.time_s() < t_stop) {
+    sim.step();
+    for (int s = 0; s < 2; ++s) {
+      // Window each station to its incoming pulse, before the far-end reflection arrives.
+      const double t_end = (zs[s] - zmin) / c_ref + tau + 10 * a / c_ref;
+      if (sim.time_s() > t_end) continue;
+      double v = 0;
+      for (std::uint32_t i : station[s]) v += p.vz[i];
+      v /= station[s].size();
+      sum_tv[s] += sim.time_s() * v;
+      sum_v[s] += v;
+    }
+  }
+  const double t1 = sum_tv[0] / sum_v[0], t2 = sum_tv[1] / sum_v[1];
+  r.measured = (zs[1] - zs[0]) / (t2 - t1);
+  r.reference = c_ref;
+  r.error = std::abs(r.measured / c_ref - 1);
+  r.tolerance = 0.02;
+  r.passed = r.error <= r.tolerance;
+  std::ostringstream note;
+  note << "pulse-centroid arrival at 40 and 80 cells; " << p.size() << " particles, "
+       << sim.steps() << " steps; bulk √(12E/πρ) = " << std::sqrt(12 * mat.E_Pa / (M_PI * mat.density_kg_m3))
+       << " m/s";
+  r.note = note.str();
+  return r;
+}
+
+VerificationResult rigid_rotation() {
+  VerificationResult r = started("rigid_rotation", "max |strain|, |θ|, |twist| over beams after rotations and a spin");
+  const double d = 1e-4;
+  Material mat = reference_material();
+  Model m = fcc_block(3, 3, 3, d, mat);
+  ParticleStore& p = m.particles;
+  const ParticleStore rest = p;
+  const Vec3 c = centroid(rest);
+  std::mt19937_64 rng(3);
+  std::normal_distribution<double> g(0, 1);
+  double worst = 0;
+  auto place = [&](Quat q) {
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      p.set_position(i, c + rotate(q, rest.position(i) - c));
+      p.set_orientation(i, q);
+    }
+  };
+  // Kinematic sweep: large rotations about random axes must leave every beam undeformed.
+  for (double deg : {30.0, 90.0, 180.0, 270.0, 360.0}) {
+    place(quat_from_rotation_vector((deg * M_PI / 180) * unit({g(rng), g(rng), g(rng)})));
+    worst = std::max(worst, max_deformation(m));
+  }
+  // Dynamic: rotated by 90°, then spun at 10 rad/s (centrifugal strain ~1e-15) with fracture on.
+  const Vec3 axis = unit({1, 2, 3});
+  place(quat_from_rotation_vector((M_PI / 2) * unit({-1, 1, 0.5})));
+  const Vec3 omega = 10.0 * axis;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    p.set_velocity(i, cross(omega, p.position(i) - c));
+    p.set_angular_velocity(i, omega);
+  }
+  Simulation sim(m, {.dt_s = 0.5 * dt_crit_beams(m), .fracture = true, .contacts = true});
+  sim.start();
+  for (int s = 0; s < 2000; ++s) sim.step();
+  worst = std::max(worst, max_deformation(m));
+  r.measured = worst;
+  r.reference = 0;
+  r.error = worst;
+  r.tolerance = 1e-9;
+  r.passed = worst < r.tolerance && sim.broken_beams() == 0;
+  std::ostringstream note;
+  note << "rotations 30–360° about random axes, then 2000 steps spinning; broken beams: "
+       << sim.broken_beams();
+  r.note = note.str();
+  return r;
+}
+
+VerificationResult energy_conservation() {
+  VerificationResult r = started("energy_conservation",
+                                 "energy drift |<E>_last 10% − <E>_first 10%| / E0 over 1e4 undamped steps");
+  const double d = 1e-4;
+  Material mat = reference_material();
+  Model m = fcc_block(4, 4, 4, d, mat);
+  ParticleStore& p = m.particles;
+  double zmin = 1e300, zmax = -1e300;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    zmin = std::min(zmin, p.pz[i]);
+    zmax = std::max(zmax, p.pz[i]);
+  }
+  // The block's fundamental shear shape: elastic vibration, no fracture.
+  for (std::size_t i = 0; i < p.size(); ++i)
+    p.vx[i] = 0.01 * std::sin(M_PI * (p.pz[i] - zmin) / (zmax - zmin));
+  Simulation sim(m, {.dt_s = 0.5 * dt_crit_beams(m), .fracture = false, .contacts = true});
+  sim.start();
+  const double e0 = sim.energy().total_J();
+  // The leapfrog conserves a shadow energy: the measured energy oscillates by O((ω Δt)²)
+  // without drifting. Drift is the change of the running mean; the oscillation is reported.
+  const int steps = 10000, every = 10, window = steps / 10 / every;
+  std::vector<double> samples;
+  double max_dev = 0;
+  while (sim.steps() < static_cast<std::uint64_t>(steps)) {
+    for (int s = 0; s < every; ++s) sim.step();
+    const double e = sim.energy().total_J();
+    samples.push_back(e);
+    max_dev = std::max(max_dev, std::abs(e - e0) / e0);
+  }
+  double first = 0, last = 0;
+  for (int k = 0; k < window; ++k) {
+    first += samples[k];
+    last += samples[samples.size() - 1 - k];
+  }
+  const double drift = std::abs(last - first) / window / e0;
+  r.measured = drift;
+  r.reference = 0;
+  r.error = drift;
+  r.tolerance = 1e-4;
+  r.passed = sim.steps() == static_cast<std::uint64_t>(steps) && drift <= r.tolerance;
+  std::ostringstream note;
+  note << p.size() << " particles, dt = 0.5 dt_crit; bounded oscillation max |E−E0|/E0 = "
+       << max_dev;
+  r.note = note.str();
+  return r;
+}
+
+VerificationResult stability_limit() {
+  VerificationResult r = started("stability_limit", "max balance error at dt_safety 0.9 (1.1 must diverge)");
+  const double d = 1e-4;
+  Material mat = reference_material();
+  auto run = [&](double safety, RunOutcome& out, std::uint64_t& steps) {
+    Model m = fcc_block(3, 3, 3, d, mat);
+    std::mt19937_64 rng(11);
+    std::normal_distribution<double> g(0, 1);
+    // Tiny random velocities put energy into every mode, the stiffest included.
+    for (std::size_t i = 0; i < m.particles.size(); ++i) {
+      m.particles.set_velocity(i, 1e-6 * Vec3{g(rng), g(rng), g(rng)});
+      m.particles.set_angular_velocity(i, (1e-6 / d) * Vec3{g(rng), g(rng), g(rng)});
+    }
+    Simulation sim(m, {.dt_s = safety * dt_crit_beams(m), .fracture = false, .contacts = false});
+    RunLoopSettings s;
+    s.t_end_s = 3000 * sim.dt_s();
+    s.max_energy_error = 5.0;  // leapfrog's energy error near the limit is large but bounded
+    s.check_every_steps = 10;
+    out = run_until(sim, s);
+    steps = sim.steps();
+  };
+  RunOutcome below, above;
+  std::uint64_t steps_below = 0, steps_above = 0;
+  run(0.9, below, steps_below);
+  run(1.1, above, steps_above);
+  // The job guard: dt_safety > 1 without "unsafe" is refused before anything runs.
+  bool refused = false;
+  std::string refusal;
+  try {
+    run_job({{"scene", {{"kind", "box"}, {"size_mm", {0.5, 0.5, 0.5}}, {"packing", "fcc"}}},
+             {"run", {{"dt_safety", 1.1}, {"t_end_us", 0.01}}}});
+  } catch (const InputError& e) {
+    refused = std::string(e.what()).find("dt_safety") != std::string::npos &&
+              e.pointer() == "/run/dt_safety";
+    refusal = e.what();
+  } catch (const std::exception& e) {
+    refusal = e.what();
+  }
+  r.measured = below.max_balance_error;
+  r.reference = 0;
+  r.error = below.max_balance_error;
+  r.tolerance = 5.0;
+  const bool caught = above.status == RunStatus::unstable || above.status == RunStatus::non_finite;
+  r.passed = below.status == RunStatus::completed && caught && refused;
+  std::ostringstream note;
+  note << "0.9: " << to_string(below.status) << " after " << steps_below << " steps; 1.1: "
+       << to_string(above.status) << " at step " << steps_above << "; guard: "
+       << (refused ? "refused" : "NOT refused") << " (" << refusal << ")";
+  r.note = note.str();
+  return r;
+}
+
+}  // namespace brisance::verify
