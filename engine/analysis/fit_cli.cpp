@@ -1,0 +1,274 @@
+#include "engine/analysis/fit_cli.h"
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+
+#include "engine/analysis/fit_api.h"
+#include "engine/common/error.h"
+
+namespace brisance::analysis {
+
+const char* const kFitHelp = R"(usage: brisance fit FILE.csv --kind sieve|fragments [--fine LO:HI --inter LO:HI]
+                    [--x-min MM] [--law auto|eq3_1|eq3_2|none] [--json] [--plot FILE.svg|FILE.png]
+
+Fragment size analysis of sieving data or a fragment list (FILE '-' reads stdin).
+  --kind sieve      CSV 'mesh_mm,mpf_percent', ascending meshes, MPF in percent (Paper IV
+                    Appendix A: s = (x/x_min)^3, n = x_min^3 MPF'(x)/(3 x^2 s), first bin
+                    [0, x_min] at x_min/2, bins with no MPF increase dropped).
+  --kind fragments  CSV 'particles,volume_m3', one fragment per row (n(s): exact counts for
+                    s <= 10, 10 logarithmic bins per decade above, sparse bins merged).
+  --fine LO:HI, --inter LO:HI
+                    region windows as bin edges in mm (a point is used when its whole bin lies
+                    inside); give both or neither. Without them the regions are found by a
+                    segmented regression in log-log space (optional head, fine, intermediate,
+                    optional boulder tail; minimum BIC) and the break is tested by a Chow F-test.
+  --x-min MM        sieve data: smallest mesh to use (smaller meshes dropped).
+  --law L           auto (default: every variant of Eq. 3.1 and 3.2, chosen by AICc), eq3_1,
+                    eq3_2, or none.
+  --json            print the analysis object (fit, regions, n_s, mpf, swebrec) as JSON.
+  --plot FILE       write the log-log n(s) and MPF plot (SVG; .png via rsvg-convert/convert).
+Region ln C uses the Appendix A prefactor C = 1 (the thesis's ln C is this + ln 1e5).
+Exit status: 0 ok, 2 bad input.
+)";
+
+namespace {
+
+std::string trim(const std::string& s) {
+  const char* ws = " \t\r\n";
+  const auto b = s.find_first_not_of(ws);
+  if (b == std::string::npos) return "";
+  return s.substr(b, s.find_last_not_of(ws) - b + 1);
+}
+
+double parse_double_opt(const std::string& v, const std::string& opt) {
+  char* end = nullptr;
+  const double d = std::strtod(v.c_str(), &end);
+  if (v.empty() || end != v.c_str() + v.size() || !std::isfinite(d))
+    throw InputError(opt, opt + " '" + v + "' is not a finite number");
+  return d;
+}
+
+std::pair<double, double> parse_window(const std::string& v, const std::string& opt) {
+  const auto c = v.find(':');
+  if (c == std::string::npos)
+    throw InputError(opt, opt + " '" + v + "': expected LO:HI in mm, e.g. 0:0.25");
+  const double lo = parse_double_opt(v.substr(0, c), opt), hi = parse_double_opt(v.substr(c + 1), opt);
+  if (!(lo >= 0 && hi > lo))
+    throw InputError(opt, opt + " '" + v + "': need 0 <= LO < HI");
+  return {lo, hi};
+}
+
+std::string fmt(const nlohmann::json& v, int prec = 4) {
+  if (!v.is_number()) return "-";
+  std::ostringstream o;
+  o << std::setprecision(prec) << v.get<double>();
+  return o.str();
+}
+
+void print_table(const nlohmann::json& a, const std::string& file, const std::string& kind,
+                 std::ostream& out) {
+  out << "brisance fit " << file << " (" << kind << ", " << a["n_s"].size() << " n(s) points)\n\n";
+  const auto& r = a["regions"];
+  out << "Regions (" << r.value("method", "") << ")   slope      ±err    lnC      n   R²       window mm\n";
+  for (const char* name : {"fine", "intermediate"}) {
+    const auto& g = r[name];
+    out << "  " << std::left << std::setw(13) << name << std::right;
+    if (g.value("status", "") != "ok") {
+      out << "  failed: " << g.value("reason", "") << "\n";
+      continue;
+    }
+    out << std::setw(9) << fmt(g["slope"]) << std::setw(9) << fmt(g["slope_err"], 2)
+        << std::setw(9) << fmt(g["lnC"]) << std::setw(4) << g["n_points"].get<int>()
+        << std::setw(9) << fmt(g["r2"]) << "   [" << fmt(g["window_mm"][0]) << ", "
+        << fmt(g["window_mm"][1]) << "]\n";
+  }
+  const auto& c = r["comparison"];
+  if (c.value("status", "") == "ok") {
+    out << "\nComparison (Napier-Munn)   F        p\n";
+    out << "  residual variance  " << std::setw(9) << fmt(c["F_resvar"]) << std::setw(11)
+        << fmt(c["p_resvar"], 3) << "\n";
+    out << "  gradient           " << std::setw(9) << fmt(c["F_grad"]) << std::setw(11)
+        << fmt(c["p_grad"], 3) << "\n";
+    out << "  intercept (offset) " << std::setw(9) << fmt(c["F_int"]) << std::setw(11)
+        << fmt(c["p_int"], 3) << "\n";
+  }
+  const auto& f = a["fit"];
+  out << "\nLaw fit: ";
+  if (f.value("status", "") != "ok") {
+    out << f.value("status", "") << " (" << f.value("reason", "") << ")\n";
+  } else {
+    out << f.value("variant", "") << "  AICc " << fmt(f["aicc"]) << "  R² " << fmt(f["r2"])
+        << (f.value("converged", false) ? "  converged" : "  NOT converged") << "\n";
+    for (const char* p : {"alpha", "beta", "s_f", "s_i", "s_b"})
+      if (!f[p].is_null())
+        out << "  " << std::left << std::setw(6) << p << std::right << " = " << fmt(f[p])
+            << " ± " << fmt(f[std::string(p) + "_err"], 2) << "\n";
+    const auto& m = f["mass_fractions"];
+    out << "  mass fractions: crushing " << fmt(m["crushing"], 3) << ", branching-merging "
+        << fmt(m["branching_merging"], 3) << ", boulders " << fmt(m["boulders"], 3) << "\n";
+  }
+  if (a.contains("swebrec")) {
+    for (const char* k : {"three_parameter", "five_parameter"}) {
+      const auto& s = a["swebrec"][k];
+      out << "Swebrec " << (k[0] == 't' ? "3" : "5") << "-par: ";
+      if (s.value("status", "") != "ok") {
+        out << "failed (" << s.value("reason", "") << ")\n";
+        continue;
+      }
+      out << "x50 " << fmt(s["x50_mm"]) << " mm, x_max " << fmt(s["x_max_mm"]) << " mm, b "
+          << fmt(s["b"]);
+      if (s.contains("a")) out << ", a " << fmt(s["a"]) << ", c " << fmt(s["c"]);
+      out << ", R² " << fmt(s["r2"]) << "\n";
+    }
+  }
+  std::vector<std::string> w;
+  for (const auto* src : {&r["warnings"], &f["warnings"]})
+    if (src->is_array())
+      for (const auto& s : *src) w.push_back(s.get<std::string>());
+  if (!w.empty()) {
+    out << "\nwarnings:\n";
+    for (const auto& s : w) out << "  - " << s << "\n";
+  }
+}
+
+}  // namespace
+
+void parse_fragment_csv(const std::string& text, std::vector<std::uint64_t>& particles,
+                        std::vector<double>& volume) {
+  std::istringstream in(text);
+  std::string line;
+  int ln = 0;
+  bool header = false;
+  while (std::getline(in, line)) {
+    ++ln;
+    const std::string t = trim(line);
+    if (t.empty() || t[0] == '#') continue;
+    const auto c = t.find(',');
+    const std::string at = "row " + std::to_string(ln);
+    if (!header) {
+      if (c == std::string::npos || trim(t.substr(0, c)) != "particles" ||
+          trim(t.substr(c + 1)) != "volume_m3")
+        throw InputError(at, at + ": header must be 'particles,volume_m3'");
+      header = true;
+      continue;
+    }
+    if (c == std::string::npos || t.find(',', c + 1) != std::string::npos)
+      throw InputError(at, at + ": expected 2 fields 'particles,volume_m3'");
+    const std::string ps = trim(t.substr(0, c)), vs = trim(t.substr(c + 1));
+    char* end = nullptr;
+    const unsigned long long p = std::strtoull(ps.c_str(), &end, 10);
+    if (ps.empty() || ps[0] == '-' || end != ps.c_str() + ps.size() || p == 0)
+      throw InputError(at + "/particles", at + ", particles: '" + ps.substr(0, 40) +
+                                              "' is not an integer ≥ 1");
+    end = nullptr;
+    const double v = std::strtod(vs.c_str(), &end);
+    if (vs.empty() || end != vs.c_str() + vs.size() || !std::isfinite(v) || !(v > 0))
+      throw InputError(at + "/volume_m3", at + ", volume_m3: '" + vs.substr(0, 40) +
+                                              "' is not a finite number > 0");
+    particles.push_back(p);
+    volume.push_back(v);
+  }
+  if (!header) throw InputError("row 1", "fragment file is empty (need header 'particles,volume_m3')");
+  if (particles.empty()) throw InputError("row 2", "fragment file has no data rows");
+}
+
+int run_fit_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+  try {
+    std::string file, kind, plot;
+    bool json = false;
+    FitOptions o;
+    for (std::size_t i = 0; i < args.size(); ++i) {
+      const std::string& a = args[i];
+      auto value = [&]() -> std::string {
+        if (i + 1 >= args.size()) throw InputError(a, a + " needs a value");
+        return args[++i];
+      };
+      if (a == "--help" || a == "-h") {
+        out << kFitHelp;
+        return 0;
+      } else if (a == "--kind") {
+        kind = value();
+      } else if (a == "--fine") {
+        o.fine_mm = parse_window(value(), "--fine");
+      } else if (a == "--inter") {
+        o.inter_mm = parse_window(value(), "--inter");
+      } else if (a == "--x-min") {
+        o.x_min_mm = parse_double_opt(value(), "--x-min");
+      } else if (a == "--law") {
+        o.law = value();
+      } else if (a == "--json") {
+        json = true;
+      } else if (a == "--plot") {
+        plot = value();
+      } else if (a.size() > 1 && a[0] == '-' && a != "-") {
+        throw InputError(a, "unknown option " + a + " (see brisance fit --help)");
+      } else if (file.empty()) {
+        file = a;
+      } else {
+        throw InputError(a, "unexpected argument '" + a + "': only one FILE.csv");
+      }
+    }
+    if (file.empty()) throw InputError("FILE", "missing FILE.csv (see brisance fit --help)");
+    if (kind != "sieve" && kind != "fragments")
+      throw InputError("--kind", kind.empty() ? "--kind sieve|fragments is required"
+                                              : "--kind '" + kind + "': allowed sieve, fragments");
+    std::string text;
+    {
+      std::ostringstream ss;
+      if (file == "-") {
+        ss << std::cin.rdbuf();
+      } else {
+        std::ifstream in(file, std::ios::binary);
+        if (!in) throw InputError("FILE", "cannot read '" + file + "'");
+        ss << in.rdbuf();
+      }
+      text = ss.str();
+    }
+    nlohmann::json a;
+    if (kind == "sieve") {
+      a = fit_sieve_text(text, o);
+    } else {
+      if (o.x_min_mm) throw InputError("--x-min", "--x-min applies to --kind sieve only");
+      std::vector<std::uint64_t> p;
+      std::vector<double> v;
+      parse_fragment_csv(text, p, v);
+      a = analyze_fragments(p, v, o);
+    }
+    if (!plot.empty()) {
+      const std::string svg = plot_svg(a);
+      const bool png = plot.size() > 4 && plot.substr(plot.size() - 4) == ".png";
+      const std::string svg_path = png ? plot + ".tmp.svg" : plot;
+      {
+        std::ofstream f(svg_path, std::ios::binary);
+        if (!f) throw InputError("--plot", "cannot write '" + svg_path + "'");
+        f << svg;
+      }
+      if (png) {
+        // Conversion by whichever converter the machine has; the SVG stays if none works.
+        const std::string q = "'" + svg_path + "' ";
+        const std::string cmd = "(rsvg-convert -o '" + plot + "' " + q + "|| convert " + q + "'" +
+                                plot + "') >/dev/null 2>&1";
+        if (std::system(cmd.c_str()) != 0)
+          throw InputError("--plot", "no SVG→PNG converter (rsvg-convert, convert) worked; "
+                                     "the SVG is in '" + svg_path + "'");
+        std::remove(svg_path.c_str());
+      }
+    }
+    if (json) {
+      out << a.dump(2) << "\n";
+    } else {
+      print_table(a, file, kind, out);
+    }
+    return 0;
+  } catch (const InputError& e) {
+    err << "brisance fit: " << e.what() << "\n";
+    return 2;
+  }
+}
+
+}  // namespace brisance::analysis
