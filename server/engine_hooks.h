@@ -1,0 +1,33 @@
+#pragma once
+// The engine functions the service calls, gathered so tests can replace the simulation with a
+// fast stand-in while everything else (validation, HTTP, store) stays real. The service uses
+// only these public engine entry points.
+#include <functional>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "engine/api/run_job.h"
+
+namespace brisance::server {
+
+/// Runs one job; the executor of a worker. Same contract as brisance::run_job.
+using RunFunction = std::function<nlohmann::json(const nlohmann::json& job, const RunControl&)>;
+
+struct EngineHooks {
+  /// Returns the job with defaults filled; throws InputError(pointer, message).
+  std::function<nlohmann::json(const nlohmann::json& job)> validate;
+  std::function<std::string(const nlohmann::json& job)> hash;
+  RunFunction run;
+  /// Fits a sieving table (CSV text) or an n(s) table; `options` holds the POST /fits
+  /// parameters (fine_mm, inter_mm, x_min_mm, fit). Returns the `fit`/`regions` document.
+  std::function<nlohmann::json(const std::string& csv_text, const nlohmann::json& options)> fit_sieve;
+  std::function<nlohmann::json(const nlohmann::json& n_s, const nlohmann::json& options)> fit_ns;
+  /// SVG of n(s) and MPF for a result document.
+  std::function<std::string(const nlohmann::json& result)> plot_svg;
+};
+
+/// The real engine: run_job on local threads (the "local" executor; Slurm would be another).
+EngineHooks engine_hooks();
+
+}  // namespace brisance::server

@@ -1,0 +1,277 @@
+#include "server/job_service.h"
+
+#include <charconv>
+#include <cmath>
+#include <sstream>
+
+#include "engine/common/error.h"
+#include "server/api_error.h"
+
+namespace brisance::server {
+
+namespace {
+
+ApiError not_found(std::int64_t id) {
+  return ApiError(404, "not_found", "no job with id " + std::to_string(id));
+}
+
+void check_idempotency_key(const std::string& key) {
+  bool ok = !key.empty() && key.size() <= 200;
+  for (unsigned char c : key)
+    if (c < 0x21 || c > 0x7e) ok = false;
+  if (!ok)
+    throw ApiError(400, "invalid_header",
+                   "Idempotency-Key must be 1–200 visible ASCII characters", "Idempotency-Key");
+}
+
+std::string table_csv(const nlohmann::json& doc, const char* pointer, const char* header) {
+  std::ostringstream out;
+  out.precision(10);
+  out << header << "\n";
+  nlohmann::json::json_pointer p(pointer);
+  if (doc.contains(p) && doc.at(p).is_array())
+    for (const auto& row : doc.at(p))
+      if (row.is_array() && row.size() >= 2 && row[0].is_number() && row[1].is_number())
+        out << row[0].get<double>() << "," << row[1].get<double>() << "\n";
+  return out.str();
+}
+
+std::pair<double, double> parse_window(const std::string& key, const std::string& v) {
+  auto colon = v.find(':');
+  auto num = [&](std::string_view t) {
+    double x = 0;
+    auto [end, ec] = std::from_chars(t.data(), t.data() + t.size(), x);
+    if (t.empty() || ec != std::errc() || end != t.data() + t.size() || !std::isfinite(x) || x < 0)
+      throw ApiError(400, "invalid_parameter",
+                     key + "='" + v + "' must be LO:HI with numbers 0 <= LO < HI", key);
+    return x;
+  };
+  if (colon == std::string::npos)
+    throw ApiError(400, "invalid_parameter", key + "='" + v + "' must be LO:HI", key);
+  std::string_view sv(v);
+  double lo = num(sv.substr(0, colon)), hi = num(sv.substr(colon + 1));
+  if (!(lo < hi))
+    throw ApiError(400, "invalid_parameter", key + "='" + v + "' needs LO < HI", key);
+  return {lo, hi};
+}
+
+void metric(std::ostringstream& out, const char* name, const char* type, const char* help) {
+  out << "# HELP " << name << " " << help << "\n# TYPE " << name << " " << type << "\n";
+}
+
+}  // namespace
+
+JobService::JobService(Store& store, WorkerPool& workers, EngineHooks engine, ServiceLimits limits)
+    : store_(store), workers_(workers), engine_(std::move(engine)), limits_(limits) {}
+
+Submission JobService::submit(const std::string& body,
+                              const std::optional<std::string>& idempotency_key) {
+  if (idempotency_key) check_idempotency_key(*idempotency_key);
+  nlohmann::json job;
+  try {
+    job = nlohmann::json::parse(body);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw ApiError(400, "malformed_json",
+                   "the body is not valid JSON (byte " + std::to_string(e.byte) + "): " + e.what(),
+                   "");
+  }
+  if (!job.is_object())
+    throw ApiError(400, "invalid_job", "a job is a JSON object, got " + std::string(job.type_name()),
+                   "");
+  nlohmann::json valid;
+  try {
+    valid = engine_.validate(job);
+  } catch (const InputError& e) {
+    throw ApiError(400, "invalid_job", e.what(), e.pointer());
+  }
+  NewJob row;
+  row.name = valid.value("name", "unnamed");
+  row.spec_json = valid.dump();
+  row.spec_hash = engine_.hash(valid);
+  row.scene_kind = valid.contains("scene") ? valid["scene"].value("kind", "") : "";
+  if (valid.contains("seed") && valid["seed"].is_number_integer())
+    row.seed = valid["seed"].get<std::int64_t>();
+  if (valid.contains("/run/t_end_us"_json_pointer) && valid["run"]["t_end_us"].is_number())
+    row.t_end_us = valid["run"]["t_end_us"].get<double>();
+  row.idempotency_key = idempotency_key;
+
+  InsertOutcome out = store_.insert_job(row, limits_.max_queue);
+  switch (out.kind) {
+    case InsertOutcome::Kind::queue_full:
+      throw ApiError(503, "queue_full",
+                     "the queue holds " + std::to_string(limits_.max_queue) +
+                         " jobs already (--max-queue); retry later");
+    case InsertOutcome::Kind::key_conflict:
+      throw ApiError(409, "idempotency_conflict",
+                     "Idempotency-Key was used for job " + std::to_string(out.id) +
+                         " with a different job document",
+                     "Idempotency-Key");
+    case InsertOutcome::Kind::existing:
+    case InsertOutcome::Kind::created: break;
+  }
+  if (out.kind == InsertOutcome::Kind::created) workers_.notify();
+  auto rec = store_.find_job(out.id);
+  if (!rec) throw ApiError(500, "internal", "job " + std::to_string(out.id) + " vanished");
+  return {*rec, out.kind == InsertOutcome::Kind::created};
+}
+
+JobStatus JobService::status(std::int64_t id) {
+  auto rec = store_.find_job(id);
+  if (!rec) throw not_found(id);
+  JobStatus st{*rec, std::nullopt};
+  if (rec->state == JobState::running) st.live = workers_.live_progress(id);
+  return st;
+}
+
+std::vector<JobRecord> JobService::list(const std::optional<std::string>& state,
+                                        std::int64_t after_id, int limit) {
+  std::optional<JobState> st;
+  if (state) {
+    st = parse_job_state(*state);
+    if (!st)
+      throw ApiError(400, "invalid_parameter",
+                     "state='" + *state + "' is not one of queued, running, succeeded, failed, "
+                     "cancelled", "state");
+  }
+  if (limit < 1 || limit > limits_.max_list_limit)
+    throw ApiError(400, "invalid_parameter",
+                   "limit must be from 1 to " + std::to_string(limits_.max_list_limit), "limit");
+  return store_.list_jobs(st, after_id, limit);
+}
+
+JobRecord JobService::cancel(std::int64_t id) {
+  switch (store_.request_cancel(id)) {
+    case CancelOutcome::not_found: throw not_found(id);
+    case CancelOutcome::already_final: {
+      auto rec = store_.find_job(id);
+      throw ApiError(409, "already_finished",
+                     "job " + std::to_string(id) + " is " + to_string(rec->state) +
+                         "; only queued or running jobs can be cancelled");
+    }
+    case CancelOutcome::requested: workers_.cancel_running(id); break;
+    case CancelOutcome::cancelled: break;
+  }
+  return *store_.find_job(id);
+}
+
+nlohmann::json JobService::result(std::int64_t id) {
+  auto rec = store_.find_job(id);
+  if (!rec) throw not_found(id);
+  if (rec->state != JobState::succeeded)
+    throw ApiError(409, "no_result",
+                   "job " + std::to_string(id) + " is " + to_string(rec->state) +
+                       (rec->error ? " (" + *rec->error + ")" : std::string()) +
+                       "; a result exists once it has succeeded");
+  auto doc = store_.result_json(id);
+  if (!doc) throw ApiError(500, "internal", "job " + std::to_string(id) + " has no result row");
+  return nlohmann::json::parse(*doc);
+}
+
+std::string JobService::fsd_csv(std::int64_t id) {
+  return table_csv(result(id), "/fragments/n_s", "s,n");
+}
+std::string JobService::mpf_csv(std::int64_t id) {
+  return table_csv(result(id), "/fragments/mpf", "x_mm,fraction");
+}
+std::string JobService::plot_svg(std::int64_t id) { return engine_.plot_svg(result(id)); }
+
+std::optional<std::string> JobService::plot_svg_if_any(std::int64_t id) {
+  auto rec = store_.find_job(id);
+  if (!rec || rec->state != JobState::succeeded) return std::nullopt;
+  return plot_svg(id);
+}
+
+nlohmann::json JobService::query_results(const std::multimap<std::string, std::string>& params) {
+  ResultQuery q;
+  try {
+    q = parse_result_query(params);
+  } catch (const InputError& e) {
+    throw ApiError(400, "invalid_parameter", e.what(), e.pointer());
+  }
+  nlohmann::json rows = store_.query_results(q);
+  nlohmann::json out = {{"results", rows}, {"limit", q.limit}, {"offset", q.offset}};
+  return out;
+}
+
+nlohmann::json JobService::fit(const std::string& body, const std::string& content_type,
+                               const std::multimap<std::string, std::string>& params) {
+  nlohmann::json options = nlohmann::json::object();
+  std::string kind;
+  for (const auto& [k, v] : params) {
+    if (k == "fine") {
+      auto w = parse_window(k, v);
+      options["fine_mm"] = {w.first, w.second};
+    } else if (k == "inter") {
+      auto w = parse_window(k, v);
+      options["inter_mm"] = {w.first, w.second};
+    } else if (k == "x_min_mm") {
+      double x = 0;
+      auto [end, ec] = std::from_chars(v.data(), v.data() + v.size(), x);
+      if (v.empty() || ec != std::errc() || end != v.data() + v.size() || !(x > 0) || !std::isfinite(x))
+        throw ApiError(400, "invalid_parameter", "x_min_mm='" + v + "' must be a number > 0", k);
+      options["x_min_mm"] = x;
+    } else if (k == "fit") {
+      if (v != "auto" && v != "eq3_1" && v != "eq3_2" && v != "none")
+        throw ApiError(400, "invalid_parameter",
+                       "fit='" + v + "' is not one of auto, eq3_1, eq3_2, none", k);
+      options["fit"] = v;
+    } else if (k == "kind") {
+      if (v != "sieve" && v != "ns")
+        throw ApiError(400, "invalid_parameter", "kind='" + v + "' is not one of sieve, ns", k);
+      kind = v;
+    } else {
+      throw ApiError(400, "invalid_parameter",
+                     "unknown query parameter '" + k + "'; allowed: kind, fine, inter, x_min_mm, fit",
+                     k);
+    }
+  }
+  if (kind.empty()) kind = content_type.find("json") != std::string::npos ? "ns" : "sieve";
+  try {
+    if (kind == "sieve") return engine_.fit_sieve(body, options);
+    nlohmann::json doc;
+    try {
+      doc = nlohmann::json::parse(body);
+    } catch (const nlohmann::json::parse_error& e) {
+      throw ApiError(400, "malformed_json", std::string("the body is not valid JSON: ") + e.what());
+    }
+    if (!doc.is_object() || !doc.contains("n_s"))
+      throw ApiError(400, "invalid_fit_input", "expected {\"n_s\": [[s, n], ...]}", "/n_s");
+    for (const auto& [k, v] : doc.items())
+      if (k != "n_s")
+        throw ApiError(400, "invalid_fit_input", "unknown field '" + k + "'; only n_s is read",
+                       "/" + k);
+    return engine_.fit_ns(doc["n_s"], options);
+  } catch (const InputError& e) {
+    throw ApiError(400, "invalid_fit_input", e.what(), e.pointer());
+  }
+}
+
+std::string JobService::metrics_text() {
+  std::ostringstream out;
+  auto counts = store_.count_by_state();
+  metric(out, "brisance_jobs", "gauge", "Jobs in the store by state.");
+  for (const auto& [state, n] : counts) out << "brisance_jobs{state=\"" << state << "\"} " << n << "\n";
+  metric(out, "brisance_queue_length", "gauge", "Jobs waiting for a worker.");
+  out << "brisance_queue_length " << counts["queued"] << "\n";
+  metric(out, "brisance_queue_capacity", "gauge", "Queued jobs accepted before 503 (--max-queue).");
+  out << "brisance_queue_capacity " << limits_.max_queue << "\n";
+  metric(out, "brisance_workers_busy", "gauge", "Workers running a job in this process.");
+  out << "brisance_workers_busy " << workers_.running_count() << "\n";
+  Store::Totals t = store_.totals();
+  metric(out, "brisance_job_run_seconds_total", "counter",
+         "Wall seconds spent running jobs that have finished.");
+  out << "brisance_job_run_seconds_total " << t.run_s << "\n";
+  metric(out, "brisance_particle_steps_total", "counter",
+         "Particle-steps simulated by jobs with a stored result.");
+  out << "brisance_particle_steps_total " << t.particle_steps << "\n";
+  metric(out, "brisance_results_total", "counter", "Stored results.");
+  out << "brisance_results_total " << t.results << "\n";
+  return out.str();
+}
+
+nlohmann::json JobService::health() {
+  return {{"status", "ok"}, {"schema_version", store_.schema_version()},
+          {"queued", store_.count_queued()}, {"running_here", workers_.running_count()}};
+}
+
+}  // namespace brisance::server

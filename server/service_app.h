@@ -1,0 +1,75 @@
+#pragma once
+// The assembled service: store, workers, rules and the HTTP listener, with a start/stop life
+// cycle that tests drive in-process and `brisance serve` drives from signals.
+#include <memory>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "server/engine_hooks.h"
+#include "server/job_service.h"
+#include "server/routes.h"
+#include "server/store.h"
+#include "server/worker_pool.h"
+
+namespace httplib {
+class Server;
+}
+
+namespace brisance::server {
+
+struct ServeOptions {
+  std::string db_path;
+  std::string host = "127.0.0.1";
+  int port = 8080;                 ///< 0: let the OS pick (see ServiceApp::port)
+  int workers = 1;
+  int threads_per_job = 0;
+  std::int64_t max_queue = 1000;
+  std::optional<std::string> token;
+  std::size_t max_body_bytes = 1 << 20;
+  int http_threads = 8;
+  double shutdown_grace_s = 10;    ///< SIGTERM: how long running jobs may take to finish
+  int max_attempts = 3;            ///< runs interrupted by a dying process before "failed"
+  double progress_save_interval_s = 1.0;
+};
+
+class ServiceApp {
+ public:
+  ServiceApp(ServeOptions options, EngineHooks engine);
+  ~ServiceApp();
+  ServiceApp(const ServiceApp&) = delete;
+  ServiceApp& operator=(const ServiceApp&) = delete;
+
+  /// Opens the store (migrating it), re-queues interrupted jobs, binds, starts the workers and
+  /// the listener. Returns the bound port. Throws StoreError / std::runtime_error.
+  int start();
+  /// Stops accepting requests, lets running jobs finish for the grace period, re-queues the rest.
+  /// Idempotent.
+  void stop();
+
+  int port() const { return port_; }
+  const std::vector<RouteSpec>& routes() const { return routes_; }
+  const RecoveryReport& recovery() const { return recovery_; }
+  Store& store() { return *store_; }
+
+ private:
+  ServeOptions options_;
+  EngineHooks engine_;
+  std::unique_ptr<Store> store_;
+  std::unique_ptr<WorkerPool> workers_;
+  std::unique_ptr<JobService> service_;
+  std::unique_ptr<httplib::Server> http_;
+  HttpCounters counters_;
+  std::vector<RouteSpec> routes_;
+  RecoveryReport recovery_;
+  std::thread listener_;
+  int port_ = -1;
+  bool stopped_ = false;
+};
+
+/// `brisance serve`: runs until SIGTERM or SIGINT, then stops as ServiceApp::stop does.
+/// Prints "listening on http://HOST:PORT" on stdout once requests are accepted. Returns 0.
+int run_service(const ServeOptions& options);
+
+}  // namespace brisance::server
