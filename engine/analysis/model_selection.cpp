@@ -131,15 +131,40 @@ nlohmann::json fit_and_select(const NsData& d, const std::string& law,
         continue;
       }
     }
-    admissible[i] = true;
-    if (best < 0) {
-      best = static_cast<int>(i);
-      continue;
+    // A boulder term is identified only where it carries the distribution: it must exceed
+    // the other terms together at one data point at least.
+    if (f.spec.boulders) {
+      bool owns = false;
+      for (const auto& pt : d.points) {
+        const TermLogs t = term_logs(f.spec, f.params, pt.s);
+        const double others = TermLogs{t.fines, t.intermediate, -INFINITY}.total();
+        if (t.boulders > others) {
+          owns = true;
+          break;
+        }
+      }
+      if (!owns) {
+        cand.back()["excluded"] = "boulder term never dominates n(s) in the data";
+        continue;
+      }
     }
-    const auto& b = fits[best];
-    // A converged fit always beats one that did not converge.
-    if ((f.converged && !b.converged) || (f.converged == b.converged && f.aicc < b.aicc))
-      best = static_cast<int>(i);
+    admissible[i] = true;
+  }
+  // Lowest AICc among converged fits (any fit when none converged); then parsimony: the fewest
+  // parameters among the fits within ΔAICc ≤ 2 of it ("model no more than the data need").
+  bool any_converged = false;
+  for (std::size_t i = 0; i < fits.size(); ++i) any_converged |= admissible[i] && fits[i].converged;
+  for (std::size_t i = 0; i < fits.size(); ++i) {
+    if (!admissible[i] || (any_converged && !fits[i].converged)) continue;
+    if (best < 0 || fits[i].aicc < fits[best].aicc) best = static_cast<int>(i);
+  }
+  if (best >= 0) {
+    const double a_min = fits[best].aicc;
+    for (std::size_t i = 0; i < fits.size(); ++i) {
+      if (!admissible[i] || (any_converged && !fits[i].converged)) continue;
+      if (fits[i].aicc <= a_min + 2 && fits[i].n_params < fits[best].n_params)
+        best = static_cast<int>(i);
+    }
   }
   j["candidates"] = cand;
   std::vector<std::string> warn;

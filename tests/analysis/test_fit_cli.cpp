@@ -1,0 +1,111 @@
+// `brisance fit` through the library entry (engine/apps/cmd_fit.cpp only forwards to it).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "engine/analysis/fit_cli.h"
+#include "tests/analysis/fixtures.h"
+
+namespace brisance::analysis {
+namespace {
+
+struct Run {
+  int code;
+  std::string out, err;
+};
+Run run(std::vector<std::string> args) {
+  std::ostringstream o, e;
+  const int c = run_fit_command(args, o, e);
+  return {c, o.str(), e.str()};
+}
+
+const std::string kE1 = testing::fixture_dir() + "/E1_12gm.csv";
+
+TEST(FitCli, HelpExitsZero) {
+  const auto r = run({"--help"});
+  EXPECT_EQ(r.code, 0);
+  EXPECT_NE(r.out.find("--kind sieve|fragments"), std::string::npos);
+  EXPECT_NE(r.out.find("BIC"), std::string::npos);  // the automatic method is documented
+}
+
+TEST(FitCli, TableByDefault) {
+  const auto r = run({kE1, "--kind", "sieve", "--fine", "0:1", "--inter", "1:20"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("fine"), std::string::npos);
+  EXPECT_NE(r.out.find("-1.643"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("intercept (offset)"), std::string::npos);
+}
+
+TEST(FitCli, JsonCarriesFitAndRegions) {
+  const auto r = run({kE1, "--kind", "sieve", "--json", "--fine", "0:1", "--inter", "1:20"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_NEAR(j["regions"]["fine"]["slope"].get<double>(), -1.6425, 0.002);
+  EXPECT_EQ(j["regions"]["intermediate"]["n_points"], 12);
+  EXPECT_TRUE(j["fit"].contains("selected"));
+}
+
+TEST(FitCli, BadInputExitsTwoNamingTheRow) {
+  const std::string path = ::testing::TempDir() + "bad_sieve.csv";
+  std::ofstream(path) << "mesh_mm,mpf_percent\n0.1,5\n0.2,150\n";
+  const auto r = run({path, "--kind", "sieve"});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("row 3"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("mpf_percent"), std::string::npos) << r.err;
+  std::remove(path.c_str());
+}
+
+TEST(FitCli, BadOptionsExitTwo) {
+  EXPECT_EQ(run({kE1}).code, 2);                                        // --kind missing
+  EXPECT_EQ(run({kE1, "--kind", "sand"}).code, 2);
+  EXPECT_EQ(run({kE1, "--kind", "sieve", "--fine", "1"}).code, 2);      // no LO:HI
+  EXPECT_EQ(run({kE1, "--kind", "sieve", "--fine", "0:1"}).code, 2);    // --inter missing
+  EXPECT_EQ(run({kE1, "--kind", "sieve", "--x-min", "abc"}).code, 2);
+  EXPECT_EQ(run({kE1, "--kind", "sieve", "--bogus"}).code, 2);
+  EXPECT_EQ(run({"/nonexistent.csv", "--kind", "sieve"}).code, 2);
+  EXPECT_EQ(run({kE1, "--kind", "sieve", "--law", "eq4"}).code, 2);
+}
+
+TEST(FitCli, XMinOverride) {
+  const auto r = run({testing::fixture_dir() + "/E5_0.22kgm3.csv", "--kind", "sieve", "--json",
+                      "--x-min", "0.005", "--fine", "0:0.5", "--inter", "0.5:203.2", "--law", "none"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_NEAR(j["regions"]["fine"]["slope"].get<double>(), -1.6403, 0.002);
+  EXPECT_EQ(j["regions"]["fine"]["n_points"], 7);
+}
+
+TEST(FitCli, FragmentsKindAndPlot) {
+  const std::string path = ::testing::TempDir() + "frag.csv";
+  {
+    std::ofstream f(path);
+    f << "particles,volume_m3\n";
+    // A small power-law-ish list: s repeated ~ 2000 s^-5/3 times.
+    for (int s = 1; s <= 300; ++s)
+      for (int k = 0; k < static_cast<int>(2000 * std::pow(s, -5.0 / 3)); ++k)
+        f << s << "," << s * 1e-12 << "\n";
+  }
+  const std::string svg = ::testing::TempDir() + "frag.svg";
+  const auto r = run({path, "--kind", "fragments", "--json", "--plot", svg});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_GT(j["fragments"]["count"].get<int>(), 2000);
+  const std::string s = testing::read_file(svg);
+  EXPECT_NE(s.find("<svg"), std::string::npos);
+  EXPECT_NE(s.find("<circle"), std::string::npos);
+  EXPECT_NE(s.find("<polyline"), std::string::npos);
+  std::ofstream(path) << "particles,volume_m3\n3,1e-12\n0,1e-12\n";
+  const auto bad = run({path, "--kind", "fragments"});
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.err.find("row 3"), std::string::npos) << bad.err;
+  std::remove(path.c_str());
+  std::remove(svg.c_str());
+}
+
+}  // namespace
+}  // namespace brisance::analysis
