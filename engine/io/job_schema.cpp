@@ -8,6 +8,11 @@
 #include <memory>
 #include <sstream>
 
+// GCC 12 reports a false -Wrestrict inside valijson's JSON-pointer string building (GCC bug
+// 105329); it is not ours to fix, so it is silenced for this file only.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wrestrict"
+#endif
 #include <valijson/adapters/nlohmann_json_adapter.hpp>
 #include <valijson/schema.hpp>
 #include <valijson/schema_parser.hpp>
@@ -87,7 +92,10 @@ std::vector<std::string> context_tokens(const std::vector<std::string>& context)
 
 std::string to_pointer(const std::vector<std::string>& tokens) {
   std::string p;
-  for (const auto& t : tokens) p += "/" + escape_token(t);
+  for (const auto& t : tokens) {
+    p += '/';
+    p += escape_token(t);
+  }
   return p;
 }
 
@@ -448,7 +456,15 @@ nlohmann::json validate_job(const nlohmann::json& job) {
 
 std::vector<std::string> validate_result(const nlohmann::json& result) {
   std::vector<std::string> lines;
-  for (const auto& e : result_compiled().validate(result)) {
+  const auto errors = result_compiled().validate(result);
+  // valijson repeats each failure up the tree ("Failed to validate against child schema #0");
+  // those add nothing once a specific problem is listed.
+  auto aggregate = [](const valijson::ValidationResults::Error& e) {
+    return e.description.rfind("Failed to validate", 0) == 0;
+  };
+  const bool any_specific = std::any_of(errors.begin(), errors.end(), [&](const auto& e) { return !aggregate(e); });
+  for (const auto& e : errors) {
+    if (any_specific && aggregate(e)) continue;
     std::string line = error_line(e);
     if (std::find(lines.begin(), lines.end(), line) == lines.end()) lines.push_back(line);
   }

@@ -93,8 +93,11 @@ void write_file_atomic(const std::filesystem::path& path, std::string_view conte
   if (ec) throw InputError(where, "cannot create directory " + dir.string() + ": " + ec.message());
 
   // Same directory, so rename() is atomic; the pid keeps concurrent writers apart.
-  const std::filesystem::path tmp =
-      dir / ("." + path.filename().string() + ".tmp." + std::to_string(::getpid()));
+  std::string tmp_name = ".";
+  tmp_name += path.filename().string();
+  tmp_name += ".tmp.";
+  tmp_name += std::to_string(::getpid());
+  const std::filesystem::path tmp = dir / tmp_name;
   Fd fd(::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644));
   if (fd.get() < 0) throw InputError(where, "cannot create " + tmp.string() + ": " + system_error_text(errno));
   const char* data = content.data();
