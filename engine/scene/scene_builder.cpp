@@ -1,0 +1,173 @@
+#include "engine/scene/scene_builder.h"
+
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <sstream>
+
+#include "engine/common/error.h"
+#include "engine/scene/bonds.h"
+#include "engine/scene/deposition_packing.h"
+#include "engine/scene/fcc_packing.h"
+#include "engine/scene/morton.h"
+#include "engine/scene/packing_measure.h"
+#include "engine/scene/scene_spec.h"
+#include "engine/scene/surface_tags.h"
+
+namespace brisance {
+
+namespace {
+
+// Bulk figures of the packings for the estimate. FCC: exact. Random deposition: measured in the
+// bulk of 3 mm cubes of 0.1 mm particles (mono; bidisperse 2:3 is within 3 %), coordination vs.
+// bond tolerance interpolated linearly. At tolerance 0 only about half of the touching pairs
+// are bonded (their distance rounds either way).
+constexpr double kFccFraction = 0.74048;  // π/(3√2)
+constexpr double kRandomFraction = 0.58;
+struct CoordinationPoint {
+  double tolerance, beams_per_particle;
+};
+constexpr CoordinationPoint kRandomCoordination[] = {
+    {0.0, 2.9},  {0.05, 6.7}, {0.1, 7.35}, {0.15, 8.05}, {0.2, 8.77}, {0.25, 9.54},
+    {0.3, 10.4}, {0.4, 12.2}, {0.5, 14.3}, {0.75, 22.3}, {1.0, 37.0}};
+// A particle within one diameter of the surface holds about this share of a bulk particle's beams.
+constexpr double kSurfaceBeamShare = 0.7;
+
+double fcc_coordination(double tol) {
+  // Shells at d, √2 d, √3 d; a beam needs distance < d(1 + tol).
+  if (tol < std::sqrt(2.0) - 1.0) return 12;
+  if (tol < std::sqrt(3.0) - 1.0) return 18;
+  return 42;
+}
+
+double random_coordination(double tol) {
+  const auto& t = kRandomCoordination;
+  const std::size_t n = std::size(t);
+  for (std::size_t k = 1; k < n; ++k) {
+    if (tol <= t[k].tolerance) {
+      const double f = (tol - t[k - 1].tolerance) / (t[k].tolerance - t[k - 1].tolerance);
+      return t[k - 1].beams_per_particle + f * (t[k].beams_per_particle - t[k - 1].beams_per_particle);
+    }
+  }
+  return t[n - 1].beams_per_particle;
+}
+
+/// FCC in a box counts exactly: sites sit on half-cell layers from r to L − r on each axis, half
+/// of the layer grid's points are sites, and each of the six nearest-neighbour directions pairs
+/// the sites of all but one layer on two of the axes.
+SceneEstimate fcc_box_estimate(const SceneSpec& s) {
+  const double half = 0.5 * s.diameter_m * std::sqrt(2.0);
+  const auto layers = [&](double edge) { return std::floor((edge - s.diameter_m) / half * (1 + 1e-12)) + 1; };
+  const double nx = layers(s.domain.size_m.x), ny = layers(s.domain.size_m.y), nz = layers(s.domain.size_m.z);
+  const double sites = std::ceil(0.5 * nx * ny * nz);
+  double pairs = (nx - 1) * (ny - 1) * nz + (nx - 1) * ny * (nz - 1) + nx * (ny - 1) * (nz - 1);
+  pairs *= fcc_coordination(s.bond_tolerance) / 12.0;  // farther shells: scale (rough)
+  return {static_cast<std::uint64_t>(sites), static_cast<std::uint64_t>(std::max(0.0, pairs))};
+}
+
+SceneEstimate estimate(const SceneSpec& s) {
+  const bool fcc = s.packing == PackingKind::fcc;
+  // Absurd scenes must still give a representable (huge) count, so the guards can refuse them.
+  const auto count = [](double v) {
+    return v >= 1e18 ? std::uint64_t{1000000000000000000ull} : static_cast<std::uint64_t>(std::llround(v));
+  };
+  const double number_density = (fcc ? kFccFraction : kRandomFraction) / s.mean_particle_volume_m3();
+  if (fcc && s.domain.kind == ShapeKind::box && number_density * s.domain.volume_m3() < 1e15)
+    return fcc_box_estimate(s);
+  const double f2 = s.bidisperse() ? s.fraction_2 : 0.0;
+  const double r1 = 0.5 * s.diameter_m, r2 = 0.5 * s.diameter_2_m;
+  // Centres of whole spheres lie in the shape eroded by their radius.
+  double particles = number_density * (1.0 - f2) * s.domain.eroded_volume_m3(r1);
+  double deep = number_density * (1.0 - f2) * s.domain.eroded_volume_m3(r1 + s.d_max_m());
+  if (f2 > 0) {
+    particles += number_density * f2 * s.domain.eroded_volume_m3(r2);
+    deep += number_density * f2 * s.domain.eroded_volume_m3(r2 + s.d_max_m());
+  }
+  const double z = fcc ? fcc_coordination(s.bond_tolerance) : random_coordination(s.bond_tolerance);
+  const double surface = particles - deep;
+  const double beams = 0.5 * z * (deep + kSurfaceBeamShare * surface);
+  return {count(particles), count(beams)};
+}
+
+std::string mm(double m) {
+  std::ostringstream s;
+  s << m * 1e3 << " mm";
+  return s.str();
+}
+
+}  // namespace
+
+nlohmann::json SceneSummary::to_json() const {
+  return {{"particles", particles},
+          {"beams", beams},
+          {"weak_beams", weak_beams},
+          {"free_surface_particles", free_surface_particles},
+          {"packing", packing},
+          {"packing_fraction", packing_fraction},
+          {"packing_fraction_global", packing_fraction_global},
+          {"beams_per_particle", beams_per_particle},
+          {"d_min_m", d_min_m},
+          {"d_max_m", d_max_m},
+          {"volume_m3", volume_m3}};
+}
+
+SceneEstimate estimate_scene(const nlohmann::json& scene) { return estimate(parse_scene(scene)); }
+
+Model build_scene(const nlohmann::json& scene, const Material& material, std::uint64_t seed,
+                  SceneSummary* summary) {
+  const SceneSpec spec = parse_scene(scene);
+  const SceneEstimate guess = estimate(spec);
+  // Particle ids are 32-bit; refuse before spending the time to find out.
+  if (guess.particles > std::numeric_limits<std::uint32_t>::max() / 2) {
+    throw InputError("/scene/particle_diameter_mm",
+                     "scene needs about " + std::to_string(guess.particles) +
+                         " particles; allowed at most 2147483647: use larger particles or a smaller shape");
+  }
+
+  SphereList spheres;
+  if (spec.packing == PackingKind::fcc) {
+    spheres = fcc_packing(spec.domain, spec.diameter_m);
+  } else {
+    spheres = deposition_packing(spec.domain, {spec.diameter_m, spec.bidisperse() ? spec.diameter_2_m : 0.0, spec.fraction_2},
+                                 seed);
+  }
+  if (spheres.empty()) {
+    throw InputError("/scene/particle_diameter_mm",
+                     "no particle of diameter " + mm(spec.d_max_m()) + " fits in the " + spec.domain.name() +
+                         " (thinnest part " + mm(spec.domain.thinnest_m()) + "); allowed a smaller diameter");
+  }
+
+  Model model;
+  model.material = material;
+  model.particles.resize(0);
+  for (const Sphere& s : spheres) model.particles.add(s.centre, s.radius_m, material.density_kg_m3);
+  spheres = {};
+  add_bonds(model.particles, spec.bond_tolerance, model.beams);
+  morton_sort(model);
+  const std::size_t weak =
+      choose_weak_beams(model.beams, material.weak_fraction, material.weak_stiffness_factor, seed);
+  const std::size_t tagged = tag_free_surface(model, spec.domain, spec.d_max_m());
+
+  model.section.E_Pa = material.E_Pa;
+  model.section.G_Pa = material.G_Pa();
+  model.section.width_m = spec.beam_width_factor * spec.d_min_m();
+
+  if (summary) {
+    const PackingFraction pf = measure_packing_fraction(model.particles, spec.domain, spec.d_max_m(), seed);
+    SceneSummary& s = *summary;
+    s.particles = model.particles.size();
+    s.beams = model.beams.size();
+    s.weak_beams = weak;
+    s.free_surface_particles = tagged;
+    s.packing_fraction = pf.interior;
+    s.packing_fraction_global = pf.global;
+    s.beams_per_particle = 2.0 * static_cast<double>(s.beams) / static_cast<double>(s.particles);
+    s.d_min_m = spec.d_min_m();
+    s.d_max_m = spec.d_max_m();
+    s.volume_m3 = spec.domain.volume_m3();
+    s.packing = spec.packing_name();
+  }
+  return model;
+}
+
+}  // namespace brisance

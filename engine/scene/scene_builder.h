@@ -1,0 +1,42 @@
+#pragma once
+// Job "scene" → Model: packing, beams, weak-beam disorder, tags, Morton order, beam section.
+//
+// Coordinates (SI): a box spans [0, size] on each axis; a cylinder has its axis on z through
+// x = y = 0 and spans z in [0, length]. Particles lie wholly inside the shape.
+#include <cstdint>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "engine/model/model.h"
+
+namespace brisance {
+
+struct SceneSummary {
+  std::size_t particles = 0, beams = 0, weak_beams = 0;
+  std::size_t free_surface_particles = 0;  ///< tagged tag::free_surface
+  /// Solid fraction away from the boundary (deeper than 2 largest diameters, sampled).
+  double packing_fraction = 0;
+  double packing_fraction_global = 0;  ///< particle volume / shape volume
+  double beams_per_particle = 0;       ///< mean beams per particle (coordination), 2·beams/particles
+  double d_min_m = 0, d_max_m = 0, volume_m3 = 0;
+  std::string packing;  ///< "fcc" | "random"
+  nlohmann::json to_json() const;
+};
+
+/// `scene` is the validated job "scene" object (all defaults present, lengths in mm); it is
+/// converted to SI here. Sets model.section (w = beam_width_factor × d_min, E, G = E/(2(1+ν)))
+/// and model.material. Deterministic for a seed. Throws InputError naming the field (e.g.
+/// "/scene/hole_diameter_mm") and the allowed range for bad or unbuildable input.
+Model build_scene(const nlohmann::json& scene, const Material& material, std::uint64_t seed,
+                  SceneSummary* summary = nullptr);
+
+/// Cheap estimate before allocation (no packing done): particle and beam counts for the memory
+/// guard, from the bulk packing fraction and coordination of each packing. Throws InputError
+/// like build_scene for bad input.
+struct SceneEstimate {
+  std::uint64_t particles, beams;
+};
+SceneEstimate estimate_scene(const nlohmann::json& scene);
+
+}  // namespace brisance

@@ -1,0 +1,103 @@
+#include <gtest/gtest.h>
+
+#include <numeric>
+
+#include "engine/scene/deposition_packing.h"
+#include "engine/scene/scene_builder.h"
+#include "tests/scene/scene_fixtures.h"
+
+namespace brisance {
+namespace {
+
+/// Every overlapping pair is bonded (tolerance >= 0), so the beams list covers all overlaps.
+double worst_overlap(const Model& m) {
+  double worst = 0;
+  for (std::size_t b = 0; b < m.beams.size(); ++b) {
+    const double touch = m.particles.radius[m.beams.i[b]] + m.particles.radius[m.beams.j[b]];
+    worst = std::max(worst, (touch - m.beams.rest_length[b]) / touch);
+  }
+  return worst;
+}
+
+struct Case {
+  const char* name;
+  nlohmann::json scene;
+};
+
+std::vector<Case> cases() {
+  nlohmann::json bi = test::box_scene(3.0, 0.1, "random");
+  bi["particle_diameter_2_mm"] = 0.15;  // 2 : 3, as the thesis's 2 and 3 mm cylinders
+  return {{"mono 3 mm cube, d = 0.1 mm", test::box_scene(3.0, 0.1, "random")},
+          {"bidisperse 0.1/0.15 mm", bi},
+          {"cylinder with hole", test::cylinder_scene(20.0, 12.0, 4.0, 0.5, "random")}};
+}
+
+TEST(DepositionPacking, DenseWellBondedAndWithoutOverlaps) {
+  for (const Case& c : cases()) {
+    SCOPED_TRACE(c.name);
+    SceneSummary s;
+    const Model m = build_scene(c.scene, Material{}, 7, &s);
+    EXPECT_GE(s.packing_fraction, 0.55);
+    EXPECT_LE(s.packing_fraction, 0.66);  // above random close packing would mean overlaps
+    EXPECT_GE(s.beams_per_particle, 8.0);
+    EXPECT_LE(s.beams_per_particle, 20.0);
+    EXPECT_LT(worst_overlap(m), 1e-6);
+    EXPECT_EQ(s.packing, "random");
+  }
+}
+
+TEST(DepositionPacking, BidisperseUsesBothDiametersInTheRequestedShare) {
+  nlohmann::json scene = test::box_scene(3.0, 0.1, "random");
+  scene["particle_diameter_2_mm"] = 0.15;
+  scene["fraction_2"] = 0.3;
+  SceneSummary s;
+  const Model m = build_scene(scene, Material{}, 3, &s);
+  std::size_t big = 0;
+  for (const double r : m.particles.radius) {
+    const bool small = std::abs(r - 0.05e-3) < 1e-12, large = std::abs(r - 0.075e-3) < 1e-12;
+    EXPECT_TRUE(small || large) << r;
+    big += large;
+  }
+  // Large spheres are cut away a little more often at the boundary, so the share is a bit lower.
+  const double share = static_cast<double>(big) / m.particles.size();
+  EXPECT_NEAR(share, 0.3, 0.03);
+  EXPECT_DOUBLE_EQ(s.d_min_m, 0.1e-3);
+  EXPECT_DOUBLE_EQ(s.d_max_m, 0.15e-3);
+  EXPECT_DOUBLE_EQ(m.section.width_m, 0.1e-3);
+}
+
+TEST(DepositionPacking, WholeSpheresInsideTheDomain) {
+  Domain d;
+  d.kind = ShapeKind::cylinder;
+  d.radius_m = 5e-3;
+  d.hole_radius_m = 1e-3;
+  d.length_m = 4e-3;
+  DepositionStats stats;
+  const SphereList s = deposition_packing(d, {0.4e-3, 0.0, 0.5}, 11, &stats);
+  ASSERT_FALSE(s.empty());
+  EXPECT_EQ(stats.kept, s.size());
+  EXPECT_GT(stats.deposited, stats.kept);
+  for (const Sphere& p : s) EXPECT_GE(d.depth(p.centre), p.radius_m);
+}
+
+// Every sphere came to rest: most of the bulk sits on at least three others (bonded within
+// touching distance); a few rest in a two-sphere groove, which the deposition also allows.
+TEST(DepositionPacking, SpheresRestOnSupports) {
+  nlohmann::json scene = test::box_scene(2.0, 0.1, "random");
+  scene["bond_tolerance"] = 1e-6;  // beams = contacts
+  const Model m = build_scene(scene, Material{}, 5);
+  const auto contacts = test::beam_counts(m);
+  std::size_t bulk = 0, held = 0;
+  for (std::size_t k = 0; k < m.particles.size(); ++k) {
+    const Vec3 p = m.particles.position(k);
+    const double depth = std::min({p.x, 2e-3 - p.x, p.y, 2e-3 - p.y, p.z, 2e-3 - p.z});
+    if (depth < 0.3e-3) continue;
+    ++bulk;
+    held += contacts[k] >= 3;
+  }
+  ASSERT_GT(bulk, 1000u);
+  EXPECT_GT(static_cast<double>(held) / bulk, 0.97);
+}
+
+}  // namespace
+}  // namespace brisance
