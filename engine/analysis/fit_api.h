@@ -38,7 +38,9 @@ FragmentLabels label_fragments(std::size_t n_particles, const std::uint32_t* end
                                const std::uint32_t* end_j, const std::uint8_t* intact,
                                std::size_t n_beams);
 
-/// From per-fragment particle counts and volumes (m³):
+/// From per-fragment particle counts and volumes (m³). Region windows (mm) select n(s) bins by
+/// x = grain · s^{1/3}, grain = volume-equivalent diameter of the mean particle volume.
+/// Result:
 /// {"fragments":{count, largest_mass_fraction, n_s:[[s,n],...], mpf:[[x_mm,fraction],...]},
 ///  "fit":{...}, "regions":{...}, "swebrec":{...}}. Throws InputError on inconsistent input.
 nlohmann::json analyze_fragments(const std::vector<std::uint64_t>& fragment_size_particles,

@@ -46,14 +46,13 @@ void check(const nlohmann::json& fit, const char* name, double truth, Tally& t) 
   }
 }
 
-void recovery(bool crushing) {
+void recovery(bool crushing, int seeds = 20) {
   TrueLaw law;
   law.crushing = crushing;
   const std::vector<const char*> names =
       crushing ? std::vector<const char*>{"alpha", "beta", "s_i", "s_b"}
                : std::vector<const char*>{"alpha", "s_f", "s_i", "s_b"};
   std::vector<Tally> tallies(names.size());
-  const int seeds = 20;
   for (int seed = 1; seed <= seeds; ++seed) {
     const auto j = analyze_sample(law, seed, crushing ? "eq3_1" : "eq3_2");
     const auto& fit = j["fit"];
@@ -73,12 +72,17 @@ void recovery(bool crushing) {
     std::cout << (crushing ? "Eq. 3.1 " : "Eq. 3.2 ") << names[k] << ": within 2σ in "
               << tallies[k].within << "/" << tallies[k].total << "\n";
   for (std::size_t k = 0; k < names.size(); ++k)
-    EXPECT_GE(tallies[k].within, 18) << names[k] << " within 2σ in " << tallies[k].within << "/"
+    EXPECT_GE(tallies[k].within, (9 * seeds + 9) / 10) << names[k] << " within 2σ in " << tallies[k].within << "/"
                                      << tallies[k].total << ":" << tallies[k].detail;
 }
 
 TEST(SyntheticRecovery, Eq32ParametersWithinTwoSigma) { recovery(false); }
 TEST(SyntheticRecovery, Eq31ParametersWithinTwoSigma) { recovery(true); }
+// The same criterion on more seeds (ctest label slow).
+TEST(SyntheticRecoverySlow, HundredSeedsEachLaw) {
+  recovery(false, 100);
+  recovery(true, 100);
+}
 
 // The decisive physical check: crushing fines (Eq. 3.1 sample) must select eq3_1,
 // branching-merging fines (Eq. 3.2 sample) eq3_2, with all three terms kept.
