@@ -175,12 +175,6 @@ std::string JobService::mpf_csv(std::int64_t id) {
 }
 std::string JobService::plot_svg(std::int64_t id) { return engine_.plot_svg(result(id)); }
 
-std::optional<std::string> JobService::plot_svg_if_any(std::int64_t id) {
-  auto rec = store_.find_job(id);
-  if (!rec || rec->state != JobState::succeeded) return std::nullopt;
-  return plot_svg(id);
-}
-
 nlohmann::json JobService::query_results(const std::multimap<std::string, std::string>& params) {
   ResultQuery q;
   try {

@@ -51,8 +51,6 @@ class JobService {
   std::string fsd_csv(std::int64_t id);
   std::string mpf_csv(std::int64_t id);
   std::string plot_svg(std::int64_t id);
-  /// An SVG for a finished result, or nullopt when there is none (yet).
-  std::optional<std::string> plot_svg_if_any(std::int64_t id);
 
   nlohmann::json query_results(const std::multimap<std::string, std::string>& params);
   /// POST /fits: `content_type` text/csv (sieving table mesh_mm,mpf_percent) or

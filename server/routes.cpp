@@ -184,7 +184,13 @@ std::vector<RouteSpec> register_routes(httplib::Server& svr, JobService& service
   });
   auto page = [&](std::int64_t id, httplib::Response& res) {
     JobStatus st = service.status(id);
-    res.set_content(job_page_html(st, service.plot_svg_if_any(id)), "text/html; charset=utf-8");
+    nlohmann::json result;
+    std::optional<std::string> svg;
+    if (st.job.state == JobState::succeeded) {
+      result = service.result(id);
+      svg = service.plot_svg(id);
+    }
+    res.set_content(job_page_html(st, result, svg), "text/html; charset=utf-8");
   };
   add("GET", "/v1/jobs/{id}", [&, page](const httplib::Request& req, httplib::Response& res) {
     if (wants_html(req)) return page(path_id(req), res);

@@ -263,6 +263,7 @@ bool Store::finish_succeeded(std::int64_t id, const nlohmann::json& result, doub
   {
     auto s = writer_->prepare(
         "UPDATE jobs SET state = 'succeeded', progress = 1, finished_at = ?2, run_s = ?3, "
+        "simulated_us = coalesce(t_end_us, simulated_us), "
         "error = NULL, eta_s = 0, particle_steps_per_s = coalesce(?4, particle_steps_per_s) "
         "WHERE id = ?1 AND state = 'running'");
     s.bind(1, id).bind(2, now).bind(3, run_s).bind(4, c.particle_steps_per_s);

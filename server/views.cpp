@@ -87,7 +87,8 @@ std::string html_escape(const std::string& s) {
   return o;
 }
 
-std::string job_page_html(const JobStatus& st, const std::optional<std::string>& plot_svg) {
+std::string job_page_html(const JobStatus& st, const nlohmann::json& result,
+                          const std::optional<std::string>& plot_svg) {
   nlohmann::json j = job_json(st);
   const JobRecord& r = st.job;
   std::string p = job_path(r.id);
@@ -98,7 +99,8 @@ std::string job_page_html(const JobStatus& st, const std::optional<std::string>&
     << "<style>body{font-family:sans-serif;margin:2em;max-width:60em}"
        "table{border-collapse:collapse}td,th{padding:.2em .8em;text-align:left;"
        "border-bottom:1px solid #ddd}progress{width:20em}.state{font-weight:bold}"
-       ".failed,.cancelled{color:#a00}.succeeded{color:#070}</style></head><body>\n";
+       ".failed,.cancelled{color:#a00}.succeeded{color:#070}"
+       "#plot svg{max-width:100%;height:auto}</style></head><body>\n";
   h << "<h1>Job " << r.id << ": " << html_escape(r.name) << "</h1>\n";
   h << "<p>State: <span id=\"state\" class=\"state " << to_string(r.state) << "\">"
     << to_string(r.state) << "</span></p>\n";
@@ -118,6 +120,24 @@ std::string job_page_html(const JobStatus& st, const std::optional<std::string>&
   row("created", j["created_at"].get<std::string>());
   if (r.run_s) row("run time", fmt(*r.run_s) + " s");
   if (r.error) row("error", *r.error);
+  if (result.is_object() && result.contains("fragments") && result["fragments"].is_object()) {
+    const auto& f = result["fragments"];
+    if (f.contains("count") && f["count"].is_number()) row("fragments", f["count"].dump());
+    if (f.contains("largest_mass_fraction") && f["largest_mass_fraction"].is_number())
+      row("largest fragment", fmt(f["largest_mass_fraction"].get<double>()) + " of the mass");
+  }
+  if (result.is_object() && result.contains("fit") && result["fit"].is_object()) {
+    const auto& fit = result["fit"];
+    if (fit.contains("selected") && fit["selected"].is_string())
+      row("fit", fit["selected"].get<std::string>());
+    for (const char* k : {"alpha", "beta", "s_f", "s_i", "s_b", "r2"}) {
+      if (!fit.contains(k) || !fit[k].is_number()) continue;
+      std::string v = fmt(fit[k].get<double>(), "%.4g");
+      std::string e = std::string(k) + "_err";
+      if (fit.contains(e) && fit[e].is_number()) v += " ± " + fmt(fit[e].get<double>(), "%.2g");
+      row(k, v);
+    }
+  }
   h << "</table>\n";
   if (plot_svg) {
     h << "<h2>n(s) and MPF</h2>\n<div id=\"plot\">" << *plot_svg << "</div>\n";

@@ -19,7 +19,9 @@ nlohmann::json job_json(const JobStatus& status);
 nlohmann::json job_ack_json(const JobRecord& job);
 /// A self-contained page (no scripts, no external resources): state, progress and, once the job
 /// has succeeded, the n(s)/MPF plot inline. Refreshes itself while the job is not finished.
-std::string job_page_html(const JobStatus& status, const std::optional<std::string>& plot_svg);
+/// `result` is the result document of a succeeded job (for the fit summary), else null.
+std::string job_page_html(const JobStatus& status, const nlohmann::json& result,
+                          const std::optional<std::string>& plot_svg);
 std::string html_escape(const std::string& s);
 
 }  // namespace brisance::server

@@ -1,6 +1,7 @@
 // Acceptance with the real engine: the service runs the same run_job as `brisance run`, and a
 // `brisance serve` killed with SIGKILL mid-run finishes the job after a restart, exactly once.
 #include <fstream>
+#include <iostream>
 
 #include "server/sqlite_db.h"
 #include "server_process.h"
@@ -90,21 +91,25 @@ std::int64_t db_result_rows(const std::string& db, std::int64_t id) {
 
 TEST(ServiceCrash, KillNineWhileRunningThenRestartCompletesWithExactlyOneResult) {
   TempDir dir;
-  const std::string db = dir.file("crash.db"), log = dir.file("serve.log");
+  const std::string db = dir.file("crash.db"), log1 = dir.file("serve1.log"),
+                    log2 = dir.file("serve2.log");
   std::int64_t id = 0;
   {
-    ServerProcess first(db, log);
-    ASSERT_GT(first.port(), 0) << "brisance serve did not start; see " << log;
+    ServerProcess first(db, log1);
+    ASSERT_GT(first.port(), 0) << "brisance serve did not start; see " << log1;
     httplib::Client c("127.0.0.1", first.port());
     c.set_read_timeout(30);
-    id = submit(c, engine_job("crash-test", 3.0, 4.0));
+    id = submit(c, engine_job("crash-test", 1.0, 10.0));
     ASSERT_GT(id, 0);
     // Kill once the run has reported progress, i.e. well inside the simulation.
+    json seen;
     ASSERT_TRUE(eventually([&] {
-      json st = get_json(c, "/v1/jobs/" + std::to_string(id));
-      return st.is_object() && st["state"] == "running" && st["progress"].get<double>() > 0;
+      seen = get_json(c, "/v1/jobs/" + std::to_string(id));
+      return seen.is_object() && seen["state"] == "running" && seen["progress"].get<double>() > 0;
     }, std::chrono::seconds(120))) << "the job never reported progress";
     EXPECT_NE(first.signal_and_wait(SIGKILL, std::chrono::seconds(10)), -1);
+    std::cout << "[kill -9] at progress " << seen["progress"] << ", simulated_us "
+              << seen["simulated_us"] << ", run_s " << seen["timings"]["run_s"] << "\n";
   }
   int attempts = 0;
   ASSERT_EQ(db_state(db, id, &attempts), "running")
@@ -112,8 +117,8 @@ TEST(ServiceCrash, KillNineWhileRunningThenRestartCompletesWithExactlyOneResult)
   EXPECT_EQ(attempts, 1);
   EXPECT_EQ(db_result_rows(db, id), 0);
 
-  ServerProcess second(db, log);
-  ASSERT_GT(second.port(), 0) << "brisance serve did not restart; see " << log;
+  ServerProcess second(db, log2);
+  ASSERT_GT(second.port(), 0) << "brisance serve did not restart; see " << log2;
   httplib::Client c("127.0.0.1", second.port());
   c.set_read_timeout(30);
   ASSERT_TRUE(eventually([&] {
@@ -123,13 +128,15 @@ TEST(ServiceCrash, KillNineWhileRunningThenRestartCompletesWithExactlyOneResult)
   json st = get_json(c, "/v1/jobs/" + std::to_string(id));
   EXPECT_EQ(st["state"], "succeeded") << st.dump();
   EXPECT_EQ(st["attempts"], 2);
+  std::cout << "[restart] job " << id << " " << st["state"] << " after attempt " << st["attempts"]
+            << ", second run " << st["timings"]["run_s"] << " s\n";
   json q = get_json(c, "/v1/results?name=crash-test");
   EXPECT_EQ(q["results"].size(), 1u) << q.dump();
   int exit_status = second.signal_and_wait(SIGTERM, std::chrono::seconds(30));
   ASSERT_NE(exit_status, -1) << "brisance serve did not stop on SIGTERM";
   EXPECT_TRUE(WIFEXITED(exit_status) && WEXITSTATUS(exit_status) == 0);
   EXPECT_EQ(db_result_rows(db, id), 1);
-  std::ifstream in(log);
+  std::ifstream in(log2);
   std::stringstream text;
   text << in.rdbuf();
   EXPECT_NE(text.str().find("1 re-queued"), std::string::npos) << text.str();
@@ -142,7 +149,7 @@ TEST(ServiceCrash, SigtermRequeuesARunningJobWithoutSpendingAnAttempt) {
   ASSERT_GT(srv.port(), 0) << "brisance serve did not start; see " << log;
   httplib::Client c("127.0.0.1", srv.port());
   c.set_read_timeout(30);
-  std::int64_t id = submit(c, engine_job("term-test", 3.0, 4.0));
+  std::int64_t id = submit(c, engine_job("term-test", 1.0, 6.0));
   ASSERT_TRUE(eventually([&] {
     json st = get_json(c, "/v1/jobs/" + std::to_string(id));
     return st.is_object() && st["state"] == "running" && st["progress"].get<double>() > 0;

@@ -24,7 +24,7 @@ class ServerProcess {
   ServerProcess(const std::string& db_path, const std::string& log_path,
                 std::vector<std::string> extra = {}) {
     std::vector<std::string> args = {BRISANCE_BINARY, "serve", "--db", db_path, "--port", "0",
-                                     "--workers", "1", "--grace", "0"};
+                                     "--workers", "1", "--grace", "0", "--threads", "1"};
     args.insert(args.end(), extra.begin(), extra.end());
     std::vector<char*> argv;
     for (auto& a : args) argv.push_back(a.data());
