@@ -25,8 +25,9 @@ Fragment size analysis of sieving data or a fragment list (FILE '-' reads stdin)
   --fine LO:HI, --inter LO:HI
                     region windows as bin edges in mm (a point is used when its whole bin lies
                     inside); give both or neither. Without them the regions are found by a
-                    segmented regression in log-log space (optional head, fine, intermediate,
-                    optional boulder tail; minimum BIC) and the break is tested by a Chow F-test.
+                    segmented regression in log-log space (optional under-resolved head flatter
+                    than slope -1, fine, intermediate, optional boulder tail; minimum BIC) and
+                    the break is tested by a Chow F-test.
   --x-min MM        sieve data: smallest mesh to use (smaller meshes dropped).
   --law L           auto (default: every variant of Eq. 3.1 and 3.2, chosen by AICc), eq3_1,
                     eq3_2, or none.

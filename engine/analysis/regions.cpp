@@ -173,7 +173,19 @@ RegionAnalysis analyze_regions(const NsData& data,
     };
     double best_bic = std::numeric_limits<double>::infinity();
     std::size_t bh = 0, bk = 0, bm = 0;
+    auto seg_slope = [&](std::size_t a, std::size_t b) {
+      const Sums &hi = prefix[b], &lo = prefix[a];
+      Sums s;
+      s.n = hi.n - lo.n;
+      s.sx = hi.sx - lo.sx;
+      s.sy = hi.sy - lo.sy;
+      s.sxx = hi.sxx - lo.sxx;
+      s.sxy = hi.sxy - lo.sxy;
+      return s.Sxx() > 0 ? s.Sxy() / s.Sxx() : 0.0;
+    };
     for (std::size_t h : {std::size_t{0}, std::size_t{2}, std::size_t{3}}) {
+      // A head is an under-resolved range: flatter than any fragmentation exponent (> −1).
+      if (h > 0 && (h + 6 > N || !(seg_slope(0, h) > -1))) continue;
       for (std::size_t k = h + 3; k + 3 <= N; ++k) {
         for (std::size_t m = k + 3; m <= N; ++m) {
           const std::size_t T = N - m;

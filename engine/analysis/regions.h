@@ -4,8 +4,8 @@
 //
 // Automatic regions (no windows given), documented for users in the CLI help: a segmented
 // regression in log–log space. The points (ascending s) are split into an optional head
-// [0,h) (h = 0, 2 or 3: a resolution/dust range below the fines, as in the laser-diffraction
-// sets), the fine region [h,k), the intermediate region [k,m) (≥ 3 points each) and an optional
+// [0,h) (h = 0, 2 or 3, allowed only when its slope is flatter than −1: an under-resolved
+// range below the fines, as in the laser-diffraction sets), the fine region [h,k), the intermediate region [k,m) (≥ 3 points each) and an optional
 // tail [m,N) (≥ 2 points: the boulders, where n(s) leaves the power law). Every segment gets
 // its own straight line; the split with the smallest BIC = N ln(SSE/N) + p ln N (p = 3 per
 // segment − 1: two line parameters each plus the breakpoints) wins. The significance of the
