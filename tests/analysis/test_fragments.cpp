@@ -99,7 +99,7 @@ TEST(Histogram, CountsAreConservedAndExactBinsExact) {
 }
 
 TEST(Mpf, MonotoneEndsAtOne) {
-  std::vector<double> x{0.1, 0.2, 0.2, 1.0, 5.0}, m{1, 1, 2, 4, 8};
+  std::vector<double> x{0.1, 0.2, 0.2, 1.0, 10.0}, m{1, 1, 2, 4, 8};
   const auto c = mpf_curve(x, m, 10);
   ASSERT_FALSE(c.empty());
   EXPECT_DOUBLE_EQ(c.back().second, 1.0);
@@ -108,8 +108,14 @@ TEST(Mpf, MonotoneEndsAtOne) {
     EXPECT_GT(c[k].first, c[k - 1].first);
   }
   // Fraction passing 1 mm: masses of x ≤ 1 = 8/16.
-  for (const auto& [xx, f] : c)
-    if (std::abs(xx - 1.0) < 1e-9) EXPECT_NEAR(f, 0.5, 1e-12);
+  int checked = 0;
+  for (const auto& [xx, f] : c) {
+    if (std::abs(xx - 1.0) < 1e-9) {
+      EXPECT_NEAR(f, 0.5, 1e-12);
+      ++checked;
+    }
+  }
+  EXPECT_EQ(checked, 1);
 }
 
 TEST(AnalyzeFragments, ResultFieldsOfDesign7) {
