@@ -33,6 +33,14 @@ std::string number(double v) {
   return buf;
 }
 
+/// Display width of UTF-8 text (code points; the quantities use ³, −, µ).
+std::size_t display_width(const std::string& s) {
+  std::size_t n = 0;
+  for (unsigned char c : s)
+    if ((c & 0xC0) != 0x80) ++n;
+  return n;
+}
+
 void print_table(const std::vector<VerificationResult>& results) {
   const std::vector<std::string> header = {"case", "quantity", "measured", "reference", "error", "tolerance", "result", "note"};
   std::vector<std::vector<std::string>> rows;
@@ -42,14 +50,14 @@ void print_table(const std::vector<VerificationResult>& results) {
   std::vector<std::size_t> width(header.size());
   for (std::size_t c = 0; c < header.size(); ++c) {
     width[c] = header[c].size();
-    for (const auto& row : rows) width[c] = std::max(width[c], row[c].size());
+    for (const auto& row : rows) width[c] = std::max(width[c], display_width(row[c]));
   }
   auto print_row = [&](const std::vector<std::string>& row) {
     std::string line;
     for (std::size_t c = 0; c < row.size(); ++c) {
       std::string cell = row[c];
       // The note column is last; no padding needed.
-      if (c + 1 < row.size()) cell.resize(width[c], ' ');
+      if (c + 1 < row.size()) cell.append(width[c] - std::min(width[c], display_width(cell)), ' ');
       line += (c ? "  " : "") + cell;
     }
     while (!line.empty() && line.back() == ' ') line.pop_back();

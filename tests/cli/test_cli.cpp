@@ -11,6 +11,8 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "engine/io/job_schema.h"
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -183,6 +185,7 @@ TEST_F(Cli, QuickstartTinyRunWritesResult) {
   ASSERT_TRUE(fs::exists(result));
   const nlohmann::json r = nlohmann::json::parse(read_text(result));
   EXPECT_EQ(r["status"], "succeeded");
+  for (const auto& problem : brisance::validate_result(r)) ADD_FAILURE() << "result schema: " << problem;
   EXPECT_EQ(r["job"]["scene"]["size_mm"][0], 0.8);
   EXPECT_GT(r["scene"]["particles"].get<long>(), 0);
   EXPECT_NE(o.out.find("particles  " + std::to_string(r["scene"]["particles"].get<long>())), std::string::npos) << o.out;
