@@ -1,12 +1,18 @@
 // The real `brisance` binary: help texts, exit codes, and bad input refused with the JSON
 // pointer of the field and nothing written.
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <thread>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -200,6 +206,59 @@ TEST_F(Cli, DefaultOutputFolderIsNamedAfterTheJob) {
                              " --set 'scene.size_mm=[0.6,0.6,0.6]'");
   ASSERT_EQ(o.exit_code, 0) << o.err << o.out;
   EXPECT_TRUE(fs::exists(dir_ / "runs" / "my_run_1" / "result.json"));
+}
+
+// Ctrl-C during a run stops it cleanly: exit 3 and a result.json saying it was cancelled.
+TEST_F(Cli, InterruptStopsTheRunCleanly) {
+  const std::string example = std::string(BRISANCE_SOURCE_DIR) + "/examples/quickstart.json";
+  const fs::path err = dir_ / "stderr.txt";
+  std::vector<std::string> args = {BRISANCE_BINARY, "run", example, "--out", (dir_ / "out").string(), "--threads", "1",
+                                   "--set", "run.progress_interval_s=0.05", "--set", "run.t_end_us=1000"};
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
+  posix_spawn_file_actions_addopen(&actions, 2, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  pid_t pid = 0;
+  ASSERT_EQ(posix_spawn(&pid, BRISANCE_BINARY, &actions, nullptr, argv.data(), environ), 0);
+  posix_spawn_file_actions_destroy(&actions);
+  // Whatever fails below, no long run is left behind.
+  struct Reaper {
+    pid_t pid;
+    ~Reaper() {
+      if (pid > 0) {
+        kill(pid, SIGKILL);
+        waitpid(pid, nullptr, 0);
+      }
+    }
+  } reaper{pid};
+  // The handler is installed before the first progress line; wait for one (bounded, so a
+  // broken binary fails the test instead of hanging it).
+  bool started = false;
+  for (int i = 0; i < 1200 && !started; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    started = read_text(err).find("particle-steps/s") != std::string::npos;
+    int status = 0;
+    if (!started && waitpid(pid, &status, WNOHANG) == pid) {
+      reaper.pid = 0;
+      FAIL() << "exited before any progress: " << read_text(err);
+    }
+  }
+  ASSERT_TRUE(started) << read_text(err);
+  kill(pid, SIGINT);
+  int status = 0;
+  ASSERT_EQ(waitpid(pid, &status, 0), pid);
+  reaper.pid = 0;
+  ASSERT_TRUE(WIFEXITED(status)) << "killed by a signal instead of stopping cleanly";
+  EXPECT_EQ(WEXITSTATUS(status), 3) << read_text(err);
+  const fs::path result = dir_ / "out" / "result.json";
+  ASSERT_TRUE(fs::exists(result)) << read_text(err);
+  const nlohmann::json r = nlohmann::json::parse(read_text(result));
+  EXPECT_EQ(r["status"], "cancelled");
+  EXPECT_TRUE(r["error"].is_string());
+  for (const auto& problem : brisance::validate_result(r)) ADD_FAILURE() << "result schema: " << problem;
 }
 
 }  // namespace

@@ -92,6 +92,8 @@ TEST(ResultSchema, FitParametersHaveTypes) {
 TEST(ResultSchema, FailedRunNeedsOnlyStatusAndReason) {
   EXPECT_EQ(joined(validate_result({{"status", "failed"}, {"error", "NaN in positions at step 12"}})), "");
   EXPECT_FALSE(validate_result({{"status", "failed"}, {"error", nullptr}}).empty());
+  EXPECT_EQ(joined(validate_result({{"status", "cancelled"}, {"error", "cancelled at 3.2 us"}})), "");
+  EXPECT_FALSE(validate_result({{"status", "cancelled"}, {"error", nullptr}}).empty());
   EXPECT_FALSE(validate_result({{"status", "finished"}, {"error", nullptr}}).empty());
 }
 
