@@ -104,6 +104,10 @@ SceneSpec parse_scene(const nlohmann::json& scene) {
   s.diameter_m = d1 * kMm;
   s.diameter_2_m = d2 * kMm;
   s.fraction_2 = f2;
+  // A "bidisperse" packing with all or none of the second diameter is monodisperse: say so, so
+  // that d_min (the beam width) and the cell sizes come from the particles actually present.
+  if (s.diameter_2_m > 0 && f2 >= 1.0) s.diameter_m = s.diameter_2_m;
+  if (f2 <= 0.0 || f2 >= 1.0) s.diameter_2_m = 0.0;
 
   const std::string packing = text(scene, "packing");
   if (packing == "fcc") {

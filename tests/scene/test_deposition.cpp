@@ -96,7 +96,42 @@ TEST(DepositionPacking, SpheresRestOnSupports) {
     held += contacts[k] >= 3;
   }
   ASSERT_GT(bulk, 1000u);
-  EXPECT_GT(static_cast<double>(held) / bulk, 0.97);
+  EXPECT_GT(static_cast<double>(held) / bulk, 0.99);
+}
+
+}  // namespace
+}  // namespace brisance
+
+namespace brisance {
+namespace {
+
+TEST(DepositionPacking, AllOrNoneOfTheSecondDiameterIsMonodisperse) {
+  nlohmann::json scene = test::box_scene(1.0, 0.1, "random");
+  scene["particle_diameter_2_mm"] = 0.15;
+  scene["fraction_2"] = 1.0;
+  SceneSummary s;
+  const Model all = build_scene(scene, Material{}, 1, &s);
+  for (const double r : all.particles.radius) ASSERT_DOUBLE_EQ(r, 0.075e-3);
+  EXPECT_DOUBLE_EQ(s.d_min_m, 0.15e-3);
+  EXPECT_DOUBLE_EQ(all.section.width_m, 0.15e-3);
+  scene["fraction_2"] = 0.0;
+  const Model none = build_scene(scene, Material{}, 1, &s);
+  for (const double r : none.particles.radius) ASSERT_DOUBLE_EQ(r, 0.05e-3);
+  EXPECT_DOUBLE_EQ(s.d_max_m, 0.1e-3);
+}
+
+TEST(DepositionPacking, ThinSlabNarrowerThanTheLateralCellsStillFills) {
+  nlohmann::json scene = test::box_scene(1.0, 0.1, "random");
+  scene["size_mm"] = {0.25, 1.5, 1.0};  // 2.5 diameters thick in x
+  SceneSummary s;
+  const Model m = build_scene(scene, Material{}, 1, &s);
+  const double expected = static_cast<double>(estimate_scene(scene).particles);  // ≈ 210
+  EXPECT_NEAR(static_cast<double>(s.particles), expected, 0.2 * expected);
+  for (std::size_t k = 0; k < m.particles.size(); ++k) {
+    const Vec3 p = m.particles.position(k);
+    ASSERT_GE(p.x, 0.05e-3 * (1 - 1e-12));
+    ASSERT_LE(p.x, 0.20e-3 * (1 + 1e-12));
+  }
 }
 
 }  // namespace

@@ -2,6 +2,8 @@
 // borehole, 3 mm (mono) and 2 + 3 mm (bidisperse) particles. Seconds each, hence "Slow".
 #include <gtest/gtest.h>
 
+#include <cstdio>
+
 #include "engine/scene/scene_builder.h"
 #include "tests/scene/scene_fixtures.h"
 

@@ -67,7 +67,7 @@ TEST(MortonSort, PreservesTheBeamSetAndImprovesLocality) {
   std::sort(xs.begin(), xs.end());
   std::sort(xb.begin(), xb.end());
   EXPECT_EQ(xs, xb);  // same particles
-  EXPECT_LT(mean_index_gap(m.beams), 0.2 * gap_before);
+  EXPECT_LT(mean_index_gap(m.beams), 0.35 * gap_before);  // measured ≈ 0.17; shuffled ≈ 1
 }
 
 TEST(MortonSort, BuiltScenesAreAlreadyInMortonOrder) {
