@@ -9,7 +9,7 @@ packages=(
   build-essential cmake pkg-config git
   libeigen3-dev libtbb-dev nlohmann-json3-dev libcpp-httplib-dev libsqlite3-dev
   libvalijson-dev libgtest-dev libgmock-dev libbenchmark-dev libboost-math-dev
-  sqlite3 curl
+  sqlite3 curl librsvg2-bin
 )
 missing=()
 for p in "${packages[@]}"; do

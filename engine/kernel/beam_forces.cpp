@@ -6,46 +6,6 @@
 
 namespace brisance {
 
-BeamDeformation beam_deformation(const ParticleStore& p, const BeamStore& b, std::size_t k) {
-  const std::uint32_t i = b.i[k], j = b.j[k];
-  const Vec3 d{p.px[j] - p.px[i], p.py[j] - p.py[i], p.pz[j] - p.pz[i]};
-  BeamDeformation out;
-  out.length = norm(d);
-  out.e = (1.0 / out.length) * d;
-  const Vec3 a0{b.ax[k], b.ay[k], b.az[k]};
-  const Quat qi = p.orientation(i), qj = p.orientation(j);
-  // Each end's arm is the rest chord carried by its particle's rotation; its deviation from
-  // the current chord is that end's bending rotation (sin of the angle, ⊥ e).
-  out.theta_i = cross(out.e, rotate(qi, a0));
-  out.theta_j = cross(out.e, rotate(qj, a0));
-  // Twist: the swing–twist split of j's rotation relative to i, about the rest axis.
-  const Quat rel = Quat{qi.w, -qi.x, -qi.y, -qi.z} * qj;
-  double w = rel.w, s = rel.x * a0.x + rel.y * a0.y + rel.z * a0.z;
-  if (w < 0) { w = -w; s = -s; }
-  out.twist = 2.0 * std::atan2(s, w);
-  return out;
-}
-
-BeamLoads beam_loads(const BeamDeformation& d, double L0, const BeamStiffness& k) {
-  const double stretch = d.length - L0;
-  const double N = k.axial * stretch;  // tension positive: pulls i toward j
-  const Vec3 Mi = k.bending * (4.0 * d.theta_i + 2.0 * d.theta_j);
-  const Vec3 Mj = k.bending * (2.0 * d.theta_i + 4.0 * d.theta_j);
-  const Vec3 Msum = Mi + Mj;
-  const double T = k.torsion * d.twist;
-  BeamLoads out;
-  // Shear pair V = (Mi + Mj)/L balances the end moments exactly (angular momentum is kept).
-  out.force_i = N * d.e - (1.0 / d.length) * cross(Msum, d.e);
-  out.torque_i = T * d.e - Mi;
-  out.torque_j = -T * d.e - Mj;
-  out.energy_J = 0.5 * k.axial * stretch * stretch +
-                 2.0 * k.bending *
-                     (dot(d.theta_i, d.theta_i) + dot(d.theta_i, d.theta_j) +
-                      dot(d.theta_j, d.theta_j)) +
-                 0.5 * k.torsion * d.twist * d.twist;
-  return out;
-}
-
 void BeamResults::resize(std::size_t n) {
   for (auto* v : {&fx, &fy, &fz, &tix, &tiy, &tiz, &tjx, &tjy, &tjz}) v->assign(n, 0.0);
 }
@@ -60,6 +20,8 @@ BeamPassStats compute_beam_pass(Model& m, BeamResults& out, bool allow_fracture)
   const std::size_t nb = (n + kBlock - 1) / kBlock;
   std::vector<std::uint64_t> broken(nb, 0);
   std::vector<double> broken_energy(nb, 0.0);
+  const double EA = m.section.E_Pa * m.section.area(), EI = m.section.E_Pa * m.section.I(),
+               GIc = m.section.G_Pa * m.section.Ic();
   for_blocks(n, [&](std::size_t b0, std::size_t b1) {
     std::uint64_t nbroken = 0;
     double ebroken = 0;
@@ -68,12 +30,14 @@ BeamPassStats compute_beam_pass(Model& m, BeamResults& out, bool allow_fracture)
       if (b.intact[k]) {
         const BeamDeformation d = beam_deformation(p, b, k);
         const double L0 = b.rest_length[k];
-        l = beam_loads(d, L0, beam_stiffness(m.section, L0, b.stiffness_factor[k]));
-        if (allow_fracture && fracture_measure(d, L0, kb) > eps_crit) {
+        const double f = b.stiffness_factor[k] / L0;
+        const BeamStiffness stiff{f * EA, f * EI, f * GIc};
+        if (allow_fracture && breaks(d, L0, kb, eps_crit)) {
           b.intact[k] = 0;
           ++nbroken;
-          ebroken += l.energy_J;
-          l = BeamLoads{};
+          ebroken += beam_energy_J(d, L0, stiff);
+        } else {
+          l = beam_loads(d, L0, stiff);
         }
       }
       out.fx[k] = l.force_i.x; out.fy[k] = l.force_i.y; out.fz[k] = l.force_i.z;
@@ -98,9 +62,8 @@ double beam_elastic_energy(const Model& m) {
     for (std::size_t k = b0; k < b1; ++k) {
       if (!b.intact[k]) continue;
       const double L0 = b.rest_length[k];
-      e += beam_loads(beam_deformation(m.particles, b, k), L0,
-                      beam_stiffness(m.section, L0, b.stiffness_factor[k]))
-               .energy_J;
+      e += beam_energy_J(beam_deformation(m.particles, b, k), L0,
+                         beam_stiffness(m.section, L0, b.stiffness_factor[k]));
     }
     return e;
   });

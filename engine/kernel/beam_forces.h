@@ -2,6 +2,7 @@
 // Co-rotational Euler–Bernoulli beams (DESIGN §3.2, seed Eq. 2.27). Deformation is measured in
 // the frame of the current chord and of each particle's orientation, so rigid motions of an
 // intact block produce no strain. For small motions the forces equal K·r of Eq. 2.27.
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -17,7 +18,30 @@ struct BeamDeformation {
   double twist = 0;      ///< rotation of end j relative to end i about the rest axis, rad
 };
 
-BeamDeformation beam_deformation(const ParticleStore& p, const BeamStore& b, std::size_t k);
+/// Deformation of beam k from the particles' current positions and orientations.
+inline BeamDeformation beam_deformation(const ParticleStore& p, const BeamStore& b, std::size_t k) {
+  const std::uint32_t i = b.i[k], j = b.j[k];
+  const Vec3 d{p.px[j] - p.px[i], p.py[j] - p.py[i], p.pz[j] - p.pz[i]};
+  BeamDeformation out;
+  const double inv_len = 1.0 / std::sqrt(dot(d, d));
+  out.length = dot(d, d) * inv_len;
+  out.e = inv_len * d;
+  const Vec3 a0{b.ax[k], b.ay[k], b.az[k]};
+  const Quat qi{p.qw[i], p.qx[i], p.qy[i], p.qz[i]}, qj{p.qw[j], p.qx[j], p.qy[j], p.qz[j]};
+  // Each end's arm is the rest chord carried by its particle's rotation; its deviation from
+  // the current chord is that end's bending rotation (sin of the angle, ⊥ e).
+  out.theta_i = cross(out.e, rotate(qi, a0));
+  out.theta_j = cross(out.e, rotate(qj, a0));
+  // Twist: the twist part of j's rotation relative to i (q_rel = q_i* q_j) about the rest
+  // axis, as 2 tan(φ/2) = φ (1 + φ²/12): exact to 1e-7 relative for any intact beam (|φ| is
+  // far below 1e-3 before the beam breaks) and free of the atan2 in the hot loop. The ratio
+  // does not change when q_rel is replaced by −q_rel.
+  const double rel_w = qi.w * qj.w + qi.x * qj.x + qi.y * qj.y + qi.z * qj.z;
+  const Vec3 vi{qi.x, qi.y, qi.z}, vj{qj.x, qj.y, qj.z};
+  const Vec3 rel_v = qi.w * vj - qj.w * vi - cross(vi, vj);
+  out.twist = 2.0 * dot(rel_v, a0) / rel_w;
+  return out;
+}
 
 /// Beam stiffness constants (Eq. 2.27 names), with the beam's stiffness factor applied.
 struct BeamStiffness {
@@ -26,20 +50,43 @@ struct BeamStiffness {
   double torsion;  ///< ζ = G Ic/L0, N·m
 };
 inline BeamStiffness beam_stiffness(const BeamSection& s, double L0, double factor) {
-  return {factor * s.E_Pa * s.area() / L0, factor * s.E_Pa * s.I() / L0,
-          factor * s.G_Pa * s.Ic() / L0};
+  const double f = factor / L0;
+  return {f * s.E_Pa * s.area(), f * s.E_Pa * s.I(), f * s.G_Pa * s.Ic()};
+}
+
+/// Fracture test of DESIGN §3.3, (L − L0)/L0 + k_b |θi − θj| > ε_crit, without the square
+/// root: the bending term is compared squared once the strain alone is below the threshold.
+inline bool breaks(const BeamDeformation& d, double L0, double bending_factor, double eps_crit) {
+  const double margin = eps_crit - (d.length - L0) / L0;
+  if (margin < 0) return true;
+  const Vec3 dt = d.theta_i - d.theta_j;
+  return bending_factor * bending_factor * dot(dt, dt) > margin * margin;
 }
 
 /// Loads exerted by one beam: force on end i (end j gets the opposite) and torques on both ends.
 struct BeamLoads {
   Vec3 force_i, torque_i, torque_j;
-  double energy_J = 0;
 };
-BeamLoads beam_loads(const BeamDeformation& d, double L0, const BeamStiffness& k);
+inline BeamLoads beam_loads(const BeamDeformation& d, double L0, const BeamStiffness& k) {
+  const double N = k.axial * (d.length - L0);  // tension positive: pulls i toward j
+  const Vec3 Mi = k.bending * (4.0 * d.theta_i + 2.0 * d.theta_j);
+  const Vec3 Mj = k.bending * (2.0 * d.theta_i + 4.0 * d.theta_j);
+  const double T = k.torsion * d.twist;
+  BeamLoads out;
+  // Shear pair V = (Mi + Mj)/L balances the end moments exactly (angular momentum is kept).
+  out.force_i = N * d.e - (1.0 / d.length) * cross(Mi + Mj, d.e);
+  out.torque_i = T * d.e - Mi;
+  out.torque_j = -T * d.e - Mj;
+  return out;
+}
 
-/// Fracture measure of DESIGN §3.3: (L − L0)/L0 + k_b |θi − θj|.
-inline double fracture_measure(const BeamDeformation& d, double L0, double bending_factor) {
-  return (d.length - L0) / L0 + bending_factor * norm(d.theta_i - d.theta_j);
+/// Elastic energy of the beam: ½αΔL² + (EI/L0)(2θi² + 2θi·θj + 2θj²) + ½ζφ².
+inline double beam_energy_J(const BeamDeformation& d, double L0, const BeamStiffness& k) {
+  const double stretch = d.length - L0;
+  return 0.5 * k.axial * stretch * stretch +
+         2.0 * k.bending *
+             (dot(d.theta_i, d.theta_i) + dot(d.theta_i, d.theta_j) + dot(d.theta_j, d.theta_j)) +
+         0.5 * k.torsion * d.twist * d.twist;
 }
 
 /// Per-beam results of one force pass, gathered per particle afterwards.
