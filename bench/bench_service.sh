@@ -25,7 +25,7 @@ base="http://127.0.0.1:$port"
 # 2000 stored results with spread fit parameters, written straight into the store (the service
 # would take hours to simulate them); jobs get a real row each so joins and links stay valid.
 sqlite3 "$tmp/bench.db" <<'SQL'
-PRAGMA busy_timeout = 10000;
+.timeout 10000
 WITH RECURSIVE n(i) AS (SELECT 1 UNION ALL SELECT i + 1 FROM n WHERE i < 2000)
 INSERT INTO jobs (name, spec_json, spec_hash, scene_kind, seed, state, attempts, progress,
                   created_at, finished_at, run_s)

@@ -33,6 +33,8 @@ int ServiceApp::start() {
   // Clients such as wrk keep connections open; httplib's default of 5 requests per connection
   // would spend most of the time reconnecting.
   http_->set_keep_alive_max_count(1000);
+  // Without TCP_NODELAY, Nagle's algorithm and delayed ACKs hold each small response ~40 ms.
+  http_->set_tcp_nodelay(true);
   http_->set_keep_alive_timeout(2);
   http_->set_read_timeout(10);
   http_->set_write_timeout(10);
