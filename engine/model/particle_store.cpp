@@ -17,8 +17,8 @@ void permute_array(std::vector<T>& a, const std::vector<std::uint32_t>& order) {
 }  // namespace
 
 void ParticleStore::resize(std::size_t n) {
-  for (auto* a : {&px, &py, &pz, &vx, &vy, &vz, &qx, &qy, &qz, &wx, &wy, &wz, &fx, &fy, &fz, &tx,
-                  &ty, &tz, &inv_mass, &inv_inertia, &radius})
+  for (auto* a : {&px, &py, &pz, &vx, &vy, &vz, &qx, &qy,       &qz,          &wx,    &wy,
+                  &wz, &fx, &fy, &fz, &tx, &ty, &tz, &inv_mass, &inv_inertia, &radius})
     a->resize(n, 0.0);
   qw.resize(n, 1.0);  // new particles start with the identity orientation
   tag.resize(n, 0u);
@@ -40,8 +40,8 @@ std::size_t ParticleStore::add(Vec3 position, double radius_m, double density_kg
 
 void ParticleStore::permute(const std::vector<std::uint32_t>& order) {
   assert(order.size() == size());
-  for (auto* a : {&px, &py, &pz, &vx, &vy, &vz, &qw, &qx, &qy, &qz, &wx, &wy, &wz, &fx, &fy, &fz,
-                  &tx, &ty, &tz, &inv_mass, &inv_inertia, &radius})
+  for (auto* a : {&px, &py, &pz, &vx, &vy, &vz, &qw, &qx, &qy,       &qz,          &wx,
+                  &wy, &wz, &fx, &fy, &fz, &tx, &ty, &tz, &inv_mass, &inv_inertia, &radius})
     permute_array(*a, order);
   permute_array(tag, order);
   permute_array(region, order);

@@ -13,14 +13,16 @@ void add_bonds(const ParticleStore& particles, double tolerance, BeamStore& beam
   const std::size_t n = particles.size();
   if (n == 0) return;
   const double r_max = *std::max_element(particles.radius.begin(), particles.radius.end());
-  const CellGrid grid(particles.px, particles.py, particles.pz, 2.0 * r_max * (1.0 + tolerance));
+  const CellGrid grid(particles.px, particles.py, particles.pz,
+                      2.0 * r_max * (1.0 + tolerance + 1e-9));
   std::vector<std::uint32_t> near;
   for (std::size_t i = 0; i < n; ++i) {
     const Vec3 pi = particles.position(i);
     near.clear();
     grid.for_each_near(pi, [&](std::uint32_t j) {
       if (j <= i) return;
-      const double reach = (particles.radius[i] + particles.radius[j]) * (1.0 + tolerance);
+      // The 1e-9 lets touching pairs (distance = r_i + r_j up to rounding) bond at tolerance 0.
+      const double reach = (particles.radius[i] + particles.radius[j]) * (1.0 + tolerance + 1e-9);
       const Vec3 d = particles.position(j) - pi;
       if (dot(d, d) < reach * reach) near.push_back(j);
     });
@@ -34,7 +36,8 @@ void add_bonds(const ParticleStore& particles, double tolerance, BeamStore& beam
   }
 }
 
-std::size_t choose_weak_beams(BeamStore& beams, double fraction, double weak_stiffness, std::uint64_t seed) {
+std::size_t choose_weak_beams(BeamStore& beams, double fraction, double weak_stiffness,
+                              std::uint64_t seed) {
   const std::size_t n = beams.size();
   const auto k = static_cast<std::size_t>(std::llround(fraction * static_cast<double>(n)));
   if (k == 0) return 0;

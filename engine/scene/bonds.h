@@ -7,12 +7,14 @@
 
 namespace brisance {
 
-/// Adds a beam for every pair closer than (r_i + r_j)(1 + tolerance), found with a cell grid;
+/// Adds a beam for every pair closer than (r_i + r_j)(1 + tolerance) (plus 1e-9 relative, so that
+/// touching pairs bond at tolerance 0), found with a cell grid;
 /// i < j, rest length = current distance, rest direction = unit chord i → j, sorted by (i, j).
 void add_bonds(const ParticleStore& particles, double tolerance, BeamStore& beams);
 
 /// Gives round(fraction · beams) beams, chosen uniformly with the seed, the stiffness factor
 /// `weak_stiffness`. Returns how many.
-std::size_t choose_weak_beams(BeamStore& beams, double fraction, double weak_stiffness, std::uint64_t seed);
+std::size_t choose_weak_beams(BeamStore& beams, double fraction, double weak_stiffness,
+                              std::uint64_t seed);
 
 }  // namespace brisance

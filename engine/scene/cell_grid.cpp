@@ -5,8 +5,8 @@
 
 namespace brisance {
 
-CellGrid::CellGrid(const std::vector<double>& x, const std::vector<double>& y, const std::vector<double>& z,
-                   double cell_m)
+CellGrid::CellGrid(const std::vector<double>& x, const std::vector<double>& y,
+                   const std::vector<double>& z, double cell_m)
     : cell_(cell_m) {
   const std::size_t n = x.size();
   if (n == 0) {
@@ -33,7 +33,8 @@ CellGrid::CellGrid(const std::vector<double>& x, const std::vector<double>& y, c
   start_.assign(cells + 1, 0);
   for (std::size_t k = 0; k < n; ++k) {
     const std::size_t c =
-        (static_cast<std::size_t>(coord(z[k], lo_.z, nz_)) * ny_ + coord(y[k], lo_.y, ny_)) * nx_ + coord(x[k], lo_.x, nx_);
+        (static_cast<std::size_t>(coord(z[k], lo_.z, nz_)) * ny_ + coord(y[k], lo_.y, ny_)) * nx_ +
+        coord(x[k], lo_.x, nx_);
     cell_of[k] = static_cast<std::uint32_t>(c);
     ++start_[c + 1];
   }

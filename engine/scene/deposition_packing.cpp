@@ -16,7 +16,7 @@ constexpr double kTwoPi = 2.0 * std::numbers::pi;
 constexpr int kMaxMoves = 64;          // moves per sphere before it is left where it is
 constexpr double kBottomMargin = 3.0;  // diameters of floor-ordered bed below the domain
 constexpr double kTopMargin = 2.0;     // diameters of complete bed above the domain
-constexpr int kMinCells = 5;           // lateral cells per period, so images never repeat in a query
+constexpr int kMinCells = 5;  // lateral cells per period, so images never repeat in a query
 
 Vec3 unit(Vec3 v) { return (1.0 / norm(v)) * v; }
 
@@ -32,7 +32,8 @@ class Bed {
     cx_ = px_ / nx_;
     cy_ = py_ / ny_;
     col_top_layer_.assign(static_cast<std::size_t>(nx_) * ny_, -1);
-    col_top_z_.assign(static_cast<std::size_t>(nx_) * ny_, -std::numeric_limits<double>::infinity());
+    col_top_z_.assign(static_cast<std::size_t>(nx_) * ny_,
+                      -std::numeric_limits<double>::infinity());
   }
 
   double period_x() const { return px_; }
@@ -233,8 +234,10 @@ class Depositor {
     // The arc (at most a half circle) stays within its sagitta of the chord between its ends.
     const Vec3 p0 = arc.at(0), p1 = arc.at(arc.s_end);
     const double sagitta = arc.rho * (1.0 - std::cos(0.5 * arc.s_end));
-    Vec3 lo{std::min(p0.x, p1.x) - sagitta, std::min(p0.y, p1.y) - sagitta, std::min(p0.z, p1.z) - sagitta};
-    Vec3 hi{std::max(p0.x, p1.x) + sagitta, std::max(p0.y, p1.y) + sagitta, std::max(p0.z, p1.z) + sagitta};
+    Vec3 lo{std::min(p0.x, p1.x) - sagitta, std::min(p0.y, p1.y) - sagitta,
+            std::min(p0.z, p1.z) - sagitta};
+    Vec3 hi{std::max(p0.x, p1.x) + sagitta, std::max(p0.y, p1.y) + sagitta,
+            std::max(p0.z, p1.z) + sagitta};
     const double reach = r_ + bed_.r_max();
     lo = lo - Vec3{reach, reach, reach};
     hi = hi + Vec3{reach, reach, reach};
@@ -253,7 +256,8 @@ class Depositor {
       if (s < best.s) best = {s, k, false, q, sigma};
     });
     // Floor: z(s) < r  ⇔  (−a_z) cos s + (−b_z) sin s > (arc.c.z − r)/rho.
-    const double s_floor = entry(-arc.a.z, -arc.b.z, (arc.c.z - r_) / arc.rho, tol_ / arc.rho, arc.s_end);
+    const double s_floor =
+        entry(-arc.a.z, -arc.b.z, (arc.c.z - r_) / arc.rho, tol_ / arc.rho, arc.s_end);
     if (s_floor < best.s) best = {s_floor, -1, true, {}, 0};
     return best;
   }
@@ -388,7 +392,7 @@ class Depositor {
       if (!pair_forces(u[k], u[l], lk, ll) || lk < 0 || ll < 0) continue;
       const Groove g = groove(p, sup[k], sup[l]);
       if (!g.ok) continue;
-      if (g.arc.s_end < 1e-12) return -1;  // held at the bottom of this groove
+      if (g.arc.s_end < 1e-12) return -1;        // held at the bottom of this groove
       if (dot(g.arc.b, u[m]) < -1e-9) continue;  // would push into the dropped support
       const Support a = sup[k], b = sup[l];
       sup[0] = a;
@@ -416,8 +420,8 @@ class Depositor {
 
 }  // namespace
 
-SphereList deposition_packing(const Domain& domain, const DepositionParams& params, std::uint64_t seed,
-                              DepositionStats* stats) {
+SphereList deposition_packing(const Domain& domain, const DepositionParams& params,
+                              std::uint64_t seed, DepositionStats* stats) {
   const bool bi = params.diameter_2_m > 0 && params.diameter_2_m != params.diameter_m;
   const double d_max = bi ? std::max(params.diameter_m, params.diameter_2_m) : params.diameter_m;
   const double d_min = bi ? std::min(params.diameter_m, params.diameter_2_m) : params.diameter_m;
@@ -431,7 +435,9 @@ SphereList deposition_packing(const Domain& domain, const DepositionParams& para
 
   // Safety stop far above any packing fraction a deposition can reach.
   const double v_min = std::numbers::pi * d_min * d_min * d_min / 6.0;
-  const auto max_count = static_cast<std::size_t>(0.75 * bed.period_x() * bed.period_y() * (target_z + 4 * d_max) / v_min) + 1000;
+  const auto max_count = static_cast<std::size_t>(0.75 * bed.period_x() * bed.period_y() *
+                                                  (target_z + 4 * d_max) / v_min) +
+                         1000;
   std::size_t batch = 0;
   while (bed.size() < max_count) {
     if (++batch == 256) {

@@ -31,7 +31,7 @@ struct DepositionStats {
 };
 
 /// Deterministic for a seed: spheres come out in deposition order.
-SphereList deposition_packing(const Domain& domain, const DepositionParams& params, std::uint64_t seed,
-                              DepositionStats* stats = nullptr);
+SphereList deposition_packing(const Domain& domain, const DepositionParams& params,
+                              std::uint64_t seed, DepositionStats* stats = nullptr);
 
 }  // namespace brisance

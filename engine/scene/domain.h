@@ -11,9 +11,9 @@ enum class ShapeKind { box, cylinder };
 struct Domain {
   ShapeKind kind = ShapeKind::box;
   Vec3 size_m{3e-3, 3e-3, 3e-3};  ///< box edges
-  double radius_m = 0.07;          ///< cylinder
-  double hole_radius_m = 0.0;      ///< cylinder; 0 = no hole
-  double length_m = 0.28;          ///< cylinder
+  double radius_m = 0.07;         ///< cylinder
+  double hole_radius_m = 0.0;     ///< cylinder; 0 = no hole
+  double length_m = 0.28;         ///< cylinder
 
   Vec3 lo() const;  ///< bounding box corners
   Vec3 hi() const;

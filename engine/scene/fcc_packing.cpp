@@ -11,8 +11,12 @@ SphereList fcc_packing(const Domain& domain, double diameter_m) {
   const double eps = 1e-9 * diameter_m;
   const Vec3 origin = domain.kind == ShapeKind::box ? Vec3{r, r, r} : Vec3{0, 0, r};
   const Vec3 lo = domain.lo(), hi = domain.hi();
-  const auto first = [&](double l, double o) { return static_cast<long>(std::floor((l - o) / a)) - 1; };
-  const auto last = [&](double h, double o) { return static_cast<long>(std::ceil((h - o) / a)) + 1; };
+  const auto first = [&](double l, double o) {
+    return static_cast<long>(std::floor((l - o) / a)) - 1;
+  };
+  const auto last = [&](double h, double o) {
+    return static_cast<long>(std::ceil((h - o) / a)) + 1;
+  };
 
   SphereList out;
   // Walk half-cell layers so the output is ordered by z, then y, then x.

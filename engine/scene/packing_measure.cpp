@@ -8,8 +8,8 @@
 
 namespace brisance {
 
-PackingFraction measure_packing_fraction(const ParticleStore& particles, const Domain& domain, double d_max_m,
-                                         std::uint64_t seed, std::size_t samples) {
+PackingFraction measure_packing_fraction(const ParticleStore& particles, const Domain& domain,
+                                         double d_max_m, std::uint64_t seed, std::size_t samples) {
   PackingFraction out;
   const std::size_t n = particles.size();
   const double volume = domain.volume_m3();

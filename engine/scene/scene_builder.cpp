@@ -20,15 +20,15 @@ namespace {
 
 // Bulk figures of the packings for the estimate. FCC: exact. Random deposition: measured in the
 // bulk of 3 mm cubes of 0.1 mm particles (mono; bidisperse 2:3 is within 3 %), coordination vs.
-// bond tolerance interpolated linearly. At tolerance 0 only about half of the touching pairs
-// are bonded (their distance rounds either way).
+// bond tolerance interpolated linearly. At tolerance 0 the beams are the contacts: 6 per
+// particle, as every sphere rests on three.
 constexpr double kFccFraction = 0.74048;  // π/(3√2)
 constexpr double kRandomFraction = 0.58;
 struct CoordinationPoint {
   double tolerance, beams_per_particle;
 };
 constexpr CoordinationPoint kRandomCoordination[] = {
-    {0.0, 2.9},  {0.05, 6.7}, {0.1, 7.35}, {0.15, 8.05}, {0.2, 8.77}, {0.25, 9.54},
+    {0.0, 6.0},  {0.05, 6.7}, {0.1, 7.35}, {0.15, 8.05}, {0.2, 8.77}, {0.25, 9.54},
     {0.3, 10.4}, {0.4, 12.2}, {0.5, 14.3}, {0.75, 22.3}, {1.0, 37.0}};
 // A particle within one diameter of the surface holds about this share of a bulk particle's beams.
 constexpr double kSurfaceBeamShare = 0.7;
@@ -46,7 +46,8 @@ double random_coordination(double tol) {
   for (std::size_t k = 1; k < n; ++k) {
     if (tol <= t[k].tolerance) {
       const double f = (tol - t[k - 1].tolerance) / (t[k].tolerance - t[k - 1].tolerance);
-      return t[k - 1].beams_per_particle + f * (t[k].beams_per_particle - t[k - 1].beams_per_particle);
+      return t[k - 1].beams_per_particle +
+             f * (t[k].beams_per_particle - t[k - 1].beams_per_particle);
     }
   }
   return t[n - 1].beams_per_particle;
@@ -57,8 +58,11 @@ double random_coordination(double tol) {
 /// the sites of all but one layer on two of the axes.
 SceneEstimate fcc_box_estimate(const SceneSpec& s) {
   const double half = 0.5 * s.diameter_m * std::sqrt(2.0);
-  const auto layers = [&](double edge) { return std::floor((edge - s.diameter_m) / half * (1 + 1e-12)) + 1; };
-  const double nx = layers(s.domain.size_m.x), ny = layers(s.domain.size_m.y), nz = layers(s.domain.size_m.z);
+  const auto layers = [&](double edge) {
+    return std::floor((edge - s.diameter_m) / half * (1 + 1e-12)) + 1;
+  };
+  const double nx = layers(s.domain.size_m.x), ny = layers(s.domain.size_m.y),
+               nz = layers(s.domain.size_m.z);
   const double sites = std::ceil(0.5 * nx * ny * nz);
   double pairs = (nx - 1) * (ny - 1) * nz + (nx - 1) * ny * (nz - 1) + nx * (ny - 1) * (nz - 1);
   pairs *= fcc_coordination(s.bond_tolerance) / 12.0;  // farther shells: scale (rough)
@@ -69,9 +73,11 @@ SceneEstimate estimate(const SceneSpec& s) {
   const bool fcc = s.packing == PackingKind::fcc;
   // Absurd scenes must still give a representable (huge) count, so the guards can refuse them.
   const auto count = [](double v) {
-    return v >= 1e18 ? std::uint64_t{1000000000000000000ull} : static_cast<std::uint64_t>(std::llround(v));
+    return v >= 1e18 ? std::uint64_t{1000000000000000000ull}
+                     : static_cast<std::uint64_t>(std::llround(v));
   };
-  const double number_density = (fcc ? kFccFraction : kRandomFraction) / s.mean_particle_volume_m3();
+  const double number_density =
+      (fcc ? kFccFraction : kRandomFraction) / s.mean_particle_volume_m3();
   if (fcc && s.domain.kind == ShapeKind::box && number_density * s.domain.volume_m3() < 1e15)
     return fcc_box_estimate(s);
   const double f2 = s.bidisperse() ? s.fraction_2 : 0.0;
@@ -119,22 +125,25 @@ Model build_scene(const nlohmann::json& scene, const Material& material, std::ui
   const SceneEstimate guess = estimate(spec);
   // Particle ids are 32-bit; refuse before spending the time to find out.
   if (guess.particles > std::numeric_limits<std::uint32_t>::max() / 2) {
-    throw InputError("/scene/particle_diameter_mm",
-                     "scene needs about " + std::to_string(guess.particles) +
-                         " particles; allowed at most 2147483647: use larger particles or a smaller shape");
+    throw InputError(
+        "/scene/particle_diameter_mm",
+        "scene needs about " + std::to_string(guess.particles) +
+            " particles; allowed at most 2147483647: use larger particles or a smaller shape");
   }
 
   SphereList spheres;
   if (spec.packing == PackingKind::fcc) {
     spheres = fcc_packing(spec.domain, spec.diameter_m);
   } else {
-    spheres = deposition_packing(spec.domain, {spec.diameter_m, spec.bidisperse() ? spec.diameter_2_m : 0.0, spec.fraction_2},
-                                 seed);
+    spheres = deposition_packing(
+        spec.domain,
+        {spec.diameter_m, spec.bidisperse() ? spec.diameter_2_m : 0.0, spec.fraction_2}, seed);
   }
   if (spheres.empty()) {
     throw InputError("/scene/particle_diameter_mm",
-                     "no particle of diameter " + mm(spec.d_max_m()) + " fits in the " + spec.domain.name() +
-                         " (thinnest part " + mm(spec.domain.thinnest_m()) + "); allowed a smaller diameter");
+                     "no particle of diameter " + mm(spec.d_max_m()) + " fits in the " +
+                         spec.domain.name() + " (thinnest part " + mm(spec.domain.thinnest_m()) +
+                         "); allowed a smaller diameter");
   }
 
   Model model;
@@ -153,7 +162,8 @@ Model build_scene(const nlohmann::json& scene, const Material& material, std::ui
   model.section.width_m = spec.beam_width_factor * spec.d_min_m();
 
   if (summary) {
-    const PackingFraction pf = measure_packing_fraction(model.particles, spec.domain, spec.d_max_m(), seed);
+    const PackingFraction pf =
+        measure_packing_fraction(model.particles, spec.domain, spec.d_max_m(), seed);
     SceneSummary& s = *summary;
     s.particles = model.particles.size();
     s.beams = model.beams.size();

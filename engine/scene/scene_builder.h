@@ -4,9 +4,8 @@
 // Coordinates (SI): a box spans [0, size] on each axis; a cylinder has its axis on z through
 // x = y = 0 and spans z in [0, length]. Particles lie wholly inside the shape.
 #include <cstdint>
-#include <string>
-
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "engine/model/model.h"
 
@@ -18,7 +17,7 @@ struct SceneSummary {
   /// Solid fraction away from the boundary (deeper than 2 largest diameters, sampled).
   double packing_fraction = 0;
   double packing_fraction_global = 0;  ///< particle volume / shape volume
-  double beams_per_particle = 0;       ///< mean beams per particle (coordination), 2·beams/particles
+  double beams_per_particle = 0;  ///< mean beams per particle (coordination), 2·beams/particles
   double d_min_m = 0, d_max_m = 0, volume_m3 = 0;
   std::string packing;  ///< "fcc" | "random"
   nlohmann::json to_json() const;

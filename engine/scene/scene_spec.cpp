@@ -44,15 +44,20 @@ void check_range(const std::string& key, double v, double lo, double hi, bool op
                  const std::string& unit) {
   const bool ok = (open_lo ? v > lo : v >= lo) && v <= hi;
   if (!ok) {
-    throw InputError(pointer(key), "scene." + key + " = " + fmt(v) + unit + " is out of range; allowed " +
-                                       fmt(lo) + (open_lo ? " < " : " <= ") + key + " <= " + fmt(hi) + unit);
+    throw InputError(pointer(key), "scene." + key + " = " + fmt(v) + unit +
+                                       " is out of range; allowed " + fmt(lo) +
+                                       (open_lo ? " < " : " <= ") + key + " <= " + fmt(hi) + unit);
   }
 }
 
 }  // namespace
 
-double SceneSpec::d_min_m() const { return bidisperse() ? std::min(diameter_m, diameter_2_m) : diameter_m; }
-double SceneSpec::d_max_m() const { return bidisperse() ? std::max(diameter_m, diameter_2_m) : diameter_m; }
+double SceneSpec::d_min_m() const {
+  return bidisperse() ? std::min(diameter_m, diameter_2_m) : diameter_m;
+}
+double SceneSpec::d_max_m() const {
+  return bidisperse() ? std::max(diameter_m, diameter_2_m) : diameter_m;
+}
 
 double SceneSpec::mean_particle_volume_m3() const {
   const auto v = [](double d) { return std::numbers::pi * d * d * d / 6.0; };
@@ -67,8 +72,10 @@ SceneSpec parse_scene(const nlohmann::json& scene) {
   if (kind == "box") {
     s.domain.kind = ShapeKind::box;
     const auto& size = field(scene, "size_mm");
-    if (!size.is_array() || size.size() != 3 || !std::all_of(size.begin(), size.end(), [](const auto& v) { return v.is_number(); }))
-      throw InputError(pointer("size_mm"), "scene.size_mm must be an array of 3 numbers [x, y, z] in mm");
+    if (!size.is_array() || size.size() != 3 ||
+        !std::all_of(size.begin(), size.end(), [](const auto& v) { return v.is_number(); }))
+      throw InputError(pointer("size_mm"),
+                       "scene.size_mm must be an array of 3 numbers [x, y, z] in mm");
     double e[3];
     for (int k = 0; k < 3; ++k) {
       e[k] = size[k].get<double>();
@@ -85,14 +92,16 @@ SceneSpec parse_scene(const nlohmann::json& scene) {
     check_range("length_mm", length, 0.0, 1e4, true, " mm");
     if (!(hole >= 0.0 && hole < diameter)) {
       throw InputError(pointer("hole_diameter_mm"),
-                       "scene.hole_diameter_mm = " + fmt(hole) + " mm is out of range; allowed 0 <= hole_diameter_mm < diameter_mm = " +
+                       "scene.hole_diameter_mm = " + fmt(hole) +
+                           " mm is out of range; allowed 0 <= hole_diameter_mm < diameter_mm = " +
                            fmt(diameter) + " mm");
     }
     s.domain.radius_m = 0.5 * diameter * kMm;
     s.domain.length_m = length * kMm;
     s.domain.hole_radius_m = 0.5 * hole * kMm;
   } else {
-    throw InputError(pointer("kind"), "scene.kind = \"" + kind + "\" is not supported; allowed \"box\", \"cylinder\"");
+    throw InputError(pointer("kind"), "scene.kind = \"" + kind +
+                                          "\" is not supported; allowed \"box\", \"cylinder\"");
   }
 
   const double d1 = number(scene, "particle_diameter_mm");
@@ -115,12 +124,14 @@ SceneSpec parse_scene(const nlohmann::json& scene) {
   } else if (packing == "random") {
     s.packing = PackingKind::random;
   } else {
-    throw InputError(pointer("packing"), "scene.packing = \"" + packing + "\" is not supported; allowed \"fcc\", \"random\"");
+    throw InputError(pointer("packing"), "scene.packing = \"" + packing +
+                                             "\" is not supported; allowed \"fcc\", \"random\"");
   }
   if (s.packing == PackingKind::fcc && s.bidisperse()) {
     throw InputError(pointer("particle_diameter_2_mm"),
                      "scene.particle_diameter_2_mm = " + fmt(d2) +
-                         " mm: an fcc lattice is monodisperse; allowed 0 (or use packing \"random\" for a bidisperse packing)");
+                         " mm: an fcc lattice is monodisperse; allowed 0 (or use packing "
+                         "\"random\" for a bidisperse packing)");
   }
 
   s.bond_tolerance = number(scene, "bond_tolerance");
@@ -130,10 +141,13 @@ SceneSpec parse_scene(const nlohmann::json& scene) {
 
   const double thinnest = s.domain.thinnest_m();
   if (!(s.d_max_m() <= thinnest)) {
-    const std::string key = s.d_max_m() == s.diameter_m ? "particle_diameter_mm" : "particle_diameter_2_mm";
-    throw InputError(pointer(key), "scene." + key + " = " + fmt(s.d_max_m() / kMm) + " mm does not fit in the " +
-                                       s.domain.name() + " (thinnest part " + fmt(thinnest / kMm) +
-                                       " mm): no particles; allowed a diameter below " + fmt(thinnest / kMm) + " mm");
+    const std::string key =
+        s.d_max_m() == s.diameter_m ? "particle_diameter_mm" : "particle_diameter_2_mm";
+    throw InputError(pointer(key), "scene." + key + " = " + fmt(s.d_max_m() / kMm) +
+                                       " mm does not fit in the " + s.domain.name() +
+                                       " (thinnest part " + fmt(thinnest / kMm) +
+                                       " mm): no particles; allowed a diameter below " +
+                                       fmt(thinnest / kMm) + " mm");
   }
   return s;
 }

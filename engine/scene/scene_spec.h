@@ -1,8 +1,7 @@
 #pragma once
 // The job's "scene" object, checked and converted to SI once, so packings never see mm.
-#include <string>
-
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "engine/scene/domain.h"
 
@@ -12,9 +11,9 @@ enum class PackingKind { fcc, random };
 
 struct SceneSpec {
   Domain domain;
-  double diameter_m = 1e-4;    ///< particle_diameter_mm
-  double diameter_2_m = 0.0;   ///< particle_diameter_2_mm; 0 = monodisperse
-  double fraction_2 = 0.5;     ///< number fraction of the second diameter
+  double diameter_m = 1e-4;   ///< particle_diameter_mm
+  double diameter_2_m = 0.0;  ///< particle_diameter_2_mm; 0 = monodisperse
+  double fraction_2 = 0.5;    ///< number fraction of the second diameter
   PackingKind packing = PackingKind::fcc;
   double bond_tolerance = 0.25;
   double beam_width_factor = 1.0;

@@ -20,7 +20,8 @@ std::size_t tag_free_surface(Model& model, const Domain& domain, double d_max_m)
       ++interior;
     }
   }
-  const double threshold = interior > 0 ? 0.5 * interior_beams / static_cast<double>(interior) : 0.0;
+  const double threshold =
+      interior > 0 ? 0.5 * interior_beams / static_cast<double>(interior) : 0.0;
   std::size_t tagged = 0;
   for (std::size_t k = 0; k < n; ++k) {
     if (near_boundary[k] || beams_of[k] < threshold) {

@@ -28,7 +28,8 @@ TEST(ParticleStore, AddFillsMassInertiaAndIdentityState) {
 TEST(ParticleStore, ResizeGivesEveryArrayTheSizeAndIdentityOrientation) {
   ParticleStore p;
   p.resize(5);
-  for (const auto* a : {&p.px, &p.vy, &p.qw, &p.qz, &p.wz, &p.fx, &p.tz, &p.inv_mass, &p.inv_inertia, &p.radius})
+  for (const auto* a :
+       {&p.px, &p.vy, &p.qw, &p.qz, &p.wz, &p.fx, &p.tz, &p.inv_mass, &p.inv_inertia, &p.radius})
     EXPECT_EQ(a->size(), 5u);
   EXPECT_EQ(p.tag.size(), 5u);
   EXPECT_EQ(p.region.size(), 5u);

@@ -1,9 +1,8 @@
 #pragma once
 // Complete "scene" objects as the validated job holds them (every default present).
 #include <fstream>
-#include <stdexcept>
-
 #include <nlohmann/json.hpp>
+#include <stdexcept>
 
 #include "engine/model/model.h"
 
@@ -30,8 +29,8 @@ inline nlohmann::json box_scene(double edge_mm, double d_mm, const char* packing
   return s;
 }
 
-inline nlohmann::json cylinder_scene(double diameter_mm, double length_mm, double hole_mm, double d_mm,
-                                     const char* packing) {
+inline nlohmann::json cylinder_scene(double diameter_mm, double length_mm, double hole_mm,
+                                     double d_mm, const char* packing) {
   nlohmann::json s = box_scene(3.0, d_mm, packing);
   s["kind"] = "cylinder";
   s["diameter_mm"] = diameter_mm;

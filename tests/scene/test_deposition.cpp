@@ -80,23 +80,26 @@ TEST(DepositionPacking, WholeSpheresInsideTheDomain) {
   for (const Sphere& p : s) EXPECT_GE(d.depth(p.centre), p.radius_m);
 }
 
-// Every sphere came to rest: most of the bulk sits on at least three others (bonded within
-// touching distance); a few rest in a two-sphere groove, which the deposition also allows.
+// Every sphere came to rest on supports: in the bulk each touches at least three others (a
+// few may rest in a two-sphere groove, which the deposition also allows), and since each
+// sphere brings three contacts the mean contact number is 6.
 TEST(DepositionPacking, SpheresRestOnSupports) {
   nlohmann::json scene = test::box_scene(2.0, 0.1, "random");
-  scene["bond_tolerance"] = 1e-6;  // beams = contacts
+  scene["bond_tolerance"] = 0.0;  // beams = contacts
   const Model m = build_scene(scene, Material{}, 5);
   const auto contacts = test::beam_counts(m);
-  std::size_t bulk = 0, held = 0;
+  std::size_t bulk = 0, held = 0, total = 0;
   for (std::size_t k = 0; k < m.particles.size(); ++k) {
     const Vec3 p = m.particles.position(k);
     const double depth = std::min({p.x, 2e-3 - p.x, p.y, 2e-3 - p.y, p.z, 2e-3 - p.z});
     if (depth < 0.3e-3) continue;
     ++bulk;
     held += contacts[k] >= 3;
+    total += contacts[k];
   }
   ASSERT_GT(bulk, 1000u);
   EXPECT_GT(static_cast<double>(held) / bulk, 0.99);
+  EXPECT_NEAR(static_cast<double>(total) / bulk, 6.0, 0.15);
 }
 
 }  // namespace

@@ -12,17 +12,20 @@ TEST(EstimateScene, WithinTwentyPercentOfTheBuiltCounts) {
   bi["particle_diameter_2_mm"] = 0.15;
   nlohmann::json tight = test::box_scene(2.0, 0.1, "random");
   tight["bond_tolerance"] = 0.1;
-  const std::vector<nlohmann::json> scenes = {
-      test::box_scene(2.0, 0.1, "fcc"),      test::box_scene(2.0, 0.1, "random"),
-      test::box_scene(0.5, 0.1, "fcc"),      bi,
-      tight,                                 test::cylinder_scene(20.0, 10.0, 4.0, 0.5, "random"),
-      test::cylinder_scene(10.0, 10.0, 0.0, 0.4, "fcc")};
+  const std::vector<nlohmann::json> scenes = {test::box_scene(2.0, 0.1, "fcc"),
+                                              test::box_scene(2.0, 0.1, "random"),
+                                              test::box_scene(0.5, 0.1, "fcc"),
+                                              bi,
+                                              tight,
+                                              test::cylinder_scene(20.0, 10.0, 4.0, 0.5, "random"),
+                                              test::cylinder_scene(10.0, 10.0, 0.0, 0.4, "fcc")};
   for (const auto& scene : scenes) {
     SCOPED_TRACE(scene.dump());
     SceneSummary s;
     build_scene(scene, Material{}, 1, &s);
     const SceneEstimate e = estimate_scene(scene);
-    EXPECT_NEAR(static_cast<double>(e.particles), static_cast<double>(s.particles), 0.2 * s.particles);
+    EXPECT_NEAR(static_cast<double>(e.particles), static_cast<double>(s.particles),
+                0.2 * s.particles);
     EXPECT_NEAR(static_cast<double>(e.beams), static_cast<double>(s.beams), 0.2 * s.beams);
   }
 }
@@ -49,10 +52,14 @@ TEST(SceneErrors, BadInputNamesTheField) {
   neg["size_mm"][1] = -1.0;
   expect_input_error(build(neg), "/scene/size_mm/1");
   expect_input_error(estimate(neg), "/scene/size_mm/1");
-  expect_input_error(build(test::cylinder_scene(20.0, 10.0, 20.0, 0.5, "fcc")), "/scene/hole_diameter_mm");
-  expect_input_error(build(test::cylinder_scene(20.0, 10.0, -1.0, 0.5, "fcc")), "/scene/hole_diameter_mm");
-  expect_input_error(build(test::cylinder_scene(20.0, 10.0, 19.5, 0.5, "fcc")), "/scene/particle_diameter_mm");
-  expect_input_error(build(test::cylinder_scene(-20.0, 10.0, 0.0, 0.5, "fcc")), "/scene/diameter_mm");
+  expect_input_error(build(test::cylinder_scene(20.0, 10.0, 20.0, 0.5, "fcc")),
+                     "/scene/hole_diameter_mm");
+  expect_input_error(build(test::cylinder_scene(20.0, 10.0, -1.0, 0.5, "fcc")),
+                     "/scene/hole_diameter_mm");
+  expect_input_error(build(test::cylinder_scene(20.0, 10.0, 19.5, 0.5, "fcc")),
+                     "/scene/particle_diameter_mm");
+  expect_input_error(build(test::cylinder_scene(-20.0, 10.0, 0.0, 0.5, "fcc")),
+                     "/scene/diameter_mm");
   auto d0 = test::box_scene(3.0, 0.0, "fcc");
   expect_input_error(build(d0), "/scene/particle_diameter_mm");
   auto tol = test::box_scene(3.0, 0.1, "fcc");

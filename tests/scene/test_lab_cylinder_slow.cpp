@@ -24,7 +24,8 @@ TEST(LabCylinderSlow, MonoAndBidisperseDepositions) {
     EXPECT_GE(s.beams_per_particle, 8.0);
     EXPECT_LE(s.beams_per_particle, 20.0);
     const SceneEstimate e = estimate_scene(scene);
-    EXPECT_NEAR(static_cast<double>(e.particles), static_cast<double>(s.particles), 0.2 * s.particles);
+    EXPECT_NEAR(static_cast<double>(e.particles), static_cast<double>(s.particles),
+                0.2 * s.particles);
     EXPECT_NEAR(static_cast<double>(e.beams), static_cast<double>(s.beams), 0.2 * s.beams);
     EXPECT_EQ(m.particles.size(), s.particles);
   }

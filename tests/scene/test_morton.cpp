@@ -66,7 +66,7 @@ TEST(MortonSort, PreservesTheBeamSetAndImprovesLocality) {
   auto xs = m.particles.px, xb = x_before;
   std::sort(xs.begin(), xs.end());
   std::sort(xb.begin(), xb.end());
-  EXPECT_EQ(xs, xb);  // same particles
+  EXPECT_EQ(xs, xb);                                      // same particles
   EXPECT_LT(mean_index_gap(m.beams), 0.35 * gap_before);  // measured ≈ 0.17; shuffled ≈ 1
 }
 

@@ -43,15 +43,18 @@ TEST(SceneBuilder, WeakBeamsAreTheRequestedFraction) {
   mat.weak_stiffness_factor = 0.05;
   SceneSummary s;
   const Model m = build_scene(test::box_scene(1.0, 0.1, "random"), mat, 9, &s);
-  const auto weak = std::count(m.beams.stiffness_factor.begin(), m.beams.stiffness_factor.end(), 0.05f);
-  const auto normal = std::count(m.beams.stiffness_factor.begin(), m.beams.stiffness_factor.end(), 1.0f);
+  const auto weak =
+      std::count(m.beams.stiffness_factor.begin(), m.beams.stiffness_factor.end(), 0.05f);
+  const auto normal =
+      std::count(m.beams.stiffness_factor.begin(), m.beams.stiffness_factor.end(), 1.0f);
   EXPECT_EQ(static_cast<std::size_t>(weak), s.weak_beams);
   EXPECT_EQ(static_cast<std::size_t>(weak + normal), m.beams.size());
   EXPECT_EQ(s.weak_beams, static_cast<std::size_t>(std::llround(0.2 * m.beams.size())));
   mat.weak_fraction = 0;
   const Model none = build_scene(test::box_scene(1.0, 0.1, "random"), mat, 9);
-  EXPECT_EQ(std::count(none.beams.stiffness_factor.begin(), none.beams.stiffness_factor.end(), 1.0f),
-            static_cast<long>(none.beams.size()));
+  EXPECT_EQ(
+      std::count(none.beams.stiffness_factor.begin(), none.beams.stiffness_factor.end(), 1.0f),
+      static_cast<long>(none.beams.size()));
 }
 
 TEST(SceneBuilder, BeamsJoinCloseParticlesWithUnitChordsAndSectionFromDmin) {
@@ -85,7 +88,7 @@ TEST(SceneBuilder, BeamsJoinCloseParticlesWithUnitChordsAndSectionFromDmin) {
 
 TEST(SceneBuilder, BondSearchFindsEveryPairWithinTolerance) {
   const auto scene = test::box_scene(0.8, 0.1, "random");
-  const double reach = 1.0 + scene["bond_tolerance"].get<double>();
+  const double reach = 1.0 + scene["bond_tolerance"].get<double>() + 1e-9;
   const Model m = build_scene(scene, Material{}, 2);
   std::set<std::pair<std::uint32_t, std::uint32_t>> brute;
   const std::size_t n = m.particles.size();
@@ -141,7 +144,8 @@ TEST(SceneBuilder, SummaryJsonCarriesTheCounts) {
   EXPECT_EQ(j.at("beams").get<std::size_t>(), s.beams);
   EXPECT_EQ(j.at("packing").get<std::string>(), "random");
   EXPECT_DOUBLE_EQ(j.at("volume_m3").get<double>(), 1e-9);
-  for (const char* key : {"weak_beams", "packing_fraction", "beams_per_particle", "d_min_m", "d_max_m"})
+  for (const char* key :
+       {"weak_beams", "packing_fraction", "beams_per_particle", "d_min_m", "d_max_m"})
     EXPECT_TRUE(j.contains(key)) << key;
 }
 
