@@ -1,0 +1,43 @@
+#pragma once
+// Grinding (seed Paper II Fig. 4c–d): "a compression along the cylindrical axis, as well as a
+// tangential torsion force acting clockwise around the axis", loads "similar" to inflation,
+// i.e. per unit mass and growing linearly in time on every particle. Our reading:
+//   axial:      F_z = −m · axial_rate · (t − t_start) · sign(z − z_mid)   (towards the mid-plane),
+//   tangential: F   = −m · tangential_rate · (t − t_start) · θ̂          (clockwise seen from +z),
+// with θ̂ = e_z × r̂ from the axis through (axis_x, axis_y). The uniform tangential force gives
+// angular acceleration ∝ 1/r, so the cylinder shears in torsion rather than spinning rigidly;
+// the axial force squeezes the two halves against the mid-plane. Particles on the mid-plane
+// (|z − z_mid| < 1e-9 of the length) get no axial force. Work: trapezoidal, O(particles)/step.
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+#include "engine/kernel/load.h"
+#include "engine/loads/work_meter.h"
+
+namespace brisance {
+
+struct GrindingSettings {
+  double axis_x_m = 0, axis_y_m = 0;
+  double z_mid_m = std::numeric_limits<double>::quiet_NaN();  ///< NaN: middle of the particles' z extent
+  double axial_rate_m_per_s3 = 1e9;
+  double tangential_rate_m_per_s3 = 1e9;
+  double t_start_s = 0;
+};
+
+class Grinding : public Load {
+ public:
+  Grinding(const ParticleStore& p, const GrindingSettings& s);
+  void apply(double t_s, ParticleStore& p) override;
+  double work_J() const override { return work_.work_J(); }
+  double z_mid_m() const { return s_.z_mid_m; }
+
+ private:
+  GrindingSettings s_;
+  double z_tol_m_ = 0;
+  std::vector<std::uint32_t> particles_;
+  std::vector<double> mass_kg_;
+  WorkMeter work_;
+};
+
+}  // namespace brisance

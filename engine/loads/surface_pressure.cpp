@@ -1,0 +1,76 @@
+#include "engine/loads/surface_pressure.h"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "engine/common/error.h"
+
+namespace brisance {
+
+SurfacePressure::SurfacePressure(std::vector<PressurePatch> patches) : patches_(std::move(patches)) {
+  std::size_t slots = 0;
+  for (std::size_t k = 0; k < patches_.size(); ++k) {
+    const PressurePatch& pp = patches_[k];
+    const std::string field = "/load/patches/" + std::to_string(k);
+    if (!pp.face.particles.empty() && !(pp.face.area_m2 > 0))
+      throw InputError(field + "/area_m2", "surface pressure: patch " + std::to_string(k) +
+                                               " has particles but area " + std::to_string(pp.face.area_m2) +
+                                               " m²; allowed > 0");
+    if (std::abs(norm(pp.face.outward_normal) - 1) > 1e-9)
+      throw InputError(field + "/outward_normal", "surface pressure: the normal of patch " +
+                                                      std::to_string(k) + " must be a unit vector");
+    if (!(pp.t_off_s >= pp.t_on_s))
+      throw InputError(field + "/t_off_s", "surface pressure: patch " + std::to_string(k) +
+                                               " ends before it starts; allowed t_off >= t_on");
+    first_slot_.push_back(slots);
+    slots += pp.face.particles.size();
+  }
+  closed_.assign(patches_.size(), 0);
+  work_.resize(slots);
+}
+
+void SurfacePressure::apply(double t_s, ParticleStore& p) {
+  for (std::size_t k = 0; k < patches_.size(); ++k) {
+    if (closed_[k]) continue;
+    const PressurePatch& pp = patches_[k];
+    const std::size_t n = pp.face.particles.size();
+    if (n == 0) continue;
+    const bool on = t_s >= pp.t_on_s && t_s < pp.t_off_s;
+    const Vec3 f = on ? (-pp.pressure_Pa * pp.face.area_m2 / n) * pp.face.outward_normal : Vec3{};
+    for (std::size_t j = 0; j < n; ++j) {
+      const std::uint32_t i = pp.face.particles[j];
+      work_.record(first_slot_[k] + j, f, p.position(i));
+      p.fx[i] += f.x;
+      p.fy[i] += f.y;
+      p.fz[i] += f.z;
+    }
+    // One zero-force record after the window closes completes the trapezoid.
+    if (t_s >= pp.t_off_s) closed_[k] = 1;
+  }
+}
+
+SurfaceFace box_face(const ParticleStore& p, int axis, bool high, double depth_m) {
+  if (axis < 0 || axis > 2) throw InputError("axis", "box_face: axis must be 0, 1 or 2");
+  const std::vector<double>* c[3] = {&p.px, &p.py, &p.pz};
+  double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
+  for (std::size_t i = 0; i < p.size(); ++i)
+    for (int a = 0; a < 3; ++a) {
+      lo[a] = std::min(lo[a], (*c[a])[i] - p.radius[i]);
+      hi[a] = std::max(hi[a], (*c[a])[i] + p.radius[i]);
+    }
+  SurfaceFace f;
+  for (std::uint32_t i = 0; i < p.size(); ++i) {
+    const double x = (*c[axis])[i];
+    const bool in = high ? x + p.radius[i] > hi[axis] - depth_m : x - p.radius[i] < lo[axis] + depth_m;
+    if (in) f.particles.push_back(i);
+  }
+  const int a1 = (axis + 1) % 3, a2 = (axis + 2) % 3;
+  f.area_m2 = p.size() ? (hi[a1] - lo[a1]) * (hi[a2] - lo[a2]) : 0.0;
+  Vec3 n;
+  (axis == 0 ? n.x : axis == 1 ? n.y : n.z) = high ? 1.0 : -1.0;
+  f.outward_normal = n;
+  return f;
+}
+
+}  // namespace brisance

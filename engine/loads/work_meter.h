@@ -1,0 +1,35 @@
+#pragma once
+// Work of a set of per-particle forces, integrated with the trapezoidal rule over each
+// particle's displacement: W += ½(F_n + F_{n−1})·(x_n − x_{n−1}). With the kick–drift–kick
+// leapfrog this is the discrete work that closes the energy balance (as in PointForces).
+#include <cstddef>
+#include <vector>
+
+#include "engine/common/vec3.h"
+
+namespace brisance {
+
+class WorkMeter {
+ public:
+  explicit WorkMeter(std::size_t slots = 0) { resize(slots); }
+  void resize(std::size_t slots) {
+    last_force_.assign(slots, Vec3{});
+    last_position_.assign(slots, Vec3{});
+    seen_.assign(slots, 0);
+  }
+  /// Records force f at position x for slot k (one call per slot per step, fixed order).
+  void record(std::size_t k, Vec3 f, Vec3 x) {
+    if (seen_[k]) work_J_ += dot(0.5 * (f + last_force_[k]), x - last_position_[k]);
+    last_force_[k] = f;
+    last_position_[k] = x;
+    seen_[k] = 1;
+  }
+  double work_J() const { return work_J_; }
+
+ private:
+  std::vector<Vec3> last_force_, last_position_;
+  std::vector<unsigned char> seen_;
+  double work_J_ = 0;
+};
+
+}  // namespace brisance
