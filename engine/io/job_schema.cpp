@@ -404,8 +404,9 @@ void check_cross_fields(const json& job) {
   if (dt_safety > 1 && !job["unsafe"].get<bool>())
     throw InputError("/run/dt_safety",
                      "run.dt_safety = " + format_number(dt_safety) +
-                         " is above 1, beyond the stability estimate of the time step; allowed: "
-                         "> 0 and <= 1, or up to 10 with \"unsafe\": true");
+                         " is above 1: the time step dt = dt_safety × dt_crit would exceed the "
+                         "critical time step dt_crit = 2/ω_max, where the leapfrog diverges; "
+                         "allowed: > 0 and <= 1, or up to 10 with \"unsafe\": true");
   check_window(job, "fine_mm");
   check_window(job, "inter_mm");
   const json& scene = job["scene"];

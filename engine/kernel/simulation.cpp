@@ -67,22 +67,18 @@ double Simulation::kick(double factor) {
         p.wx[i] = p.wy[i] = p.wz[i] = 0;
       }
       if (im == 0 && ii == 0) continue;
-      if (c > 0 && first) {
+      // Exact decay v ← g v of the damping step; returns the kinetic energy it removed.
+      auto damp = [&]() {
         const double v2 = p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i] + p.vz[i] * p.vz[i];
         const double w2 = p.wx[i] * p.wx[i] + p.wy[i] * p.wy[i] + p.wz[i] * p.wz[i];
-        lost += 0.5 * (1 - g * g) * ((im > 0 ? v2 / im : 0) + (ii > 0 ? w2 / ii : 0));
         p.vx[i] *= g; p.vy[i] *= g; p.vz[i] *= g;
         p.wx[i] *= g; p.wy[i] *= g; p.wz[i] *= g;
-      }
+        return 0.5 * (1 - g * g) * ((im > 0 ? v2 / im : 0) + (ii > 0 ? w2 / ii : 0));
+      };
+      if (c > 0 && first) lost += damp();
       p.vx[i] += h * im * p.fx[i]; p.vy[i] += h * im * p.fy[i]; p.vz[i] += h * im * p.fz[i];
       p.wx[i] += h * ii * p.tx[i]; p.wy[i] += h * ii * p.ty[i]; p.wz[i] += h * ii * p.tz[i];
-      if (c > 0 && !first) {
-        const double v2 = p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i] + p.vz[i] * p.vz[i];
-        const double w2 = p.wx[i] * p.wx[i] + p.wy[i] * p.wy[i] + p.wz[i] * p.wz[i];
-        lost += 0.5 * (1 - g * g) * ((im > 0 ? v2 / im : 0) + (ii > 0 ? w2 / ii : 0));
-        p.vx[i] *= g; p.vy[i] *= g; p.vz[i] *= g;
-        p.wx[i] *= g; p.wy[i] *= g; p.wz[i] *= g;
-      }
+      if (c > 0 && !first) lost += damp();
     }
     return lost;
   });

@@ -239,7 +239,7 @@ VerificationResult stability_limit() {
     run_job({{"scene", {{"kind", "box"}, {"size_mm", {0.5, 0.5, 0.5}}, {"packing", "fcc"}}},
              {"run", {{"dt_safety", 1.1}, {"t_end_us", 0.01}}}});
   } catch (const InputError& e) {
-    refused = std::string(e.what()).find("dt_safety") != std::string::npos &&
+    refused = std::string(e.what()).find("dt_crit") != std::string::npos &&
               e.pointer() == "/run/dt_safety";
     refusal = e.what();
   } catch (const std::exception& e) {

@@ -1,0 +1,63 @@
+// The energy accounts close: what damping removes shows up as dissipated energy, and a load's
+// work shows up as kinetic plus elastic energy.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "engine/kernel/run_loop.h"
+#include "engine/kernel/stable_timestep.h"
+#include "engine/loads/point_force.h"
+#include "engine/verify/test_models.h"
+
+namespace {
+
+using namespace brisance;
+
+double dt_crit(const Model& m) {
+  Adjacency adj;
+  adj.build(m.particles.size(), m.beams);
+  return stable_timestep(m, adj, 0.0).dt_crit_s;
+}
+
+TEST(EnergyAccounts, DampingDissipationClosesTheBalance) {
+  Model m = verify::fcc_block(3, 3, 3, 1e-4, verify::reference_material());
+  for (std::size_t i = 0; i < m.particles.size(); ++i)
+    m.particles.vx[i] = 0.01 * std::sin(1e4 * m.particles.pz[i]);
+  m.material.damping_per_s = 2e6;  // decays the motion within a few hundred steps
+  Simulation sim(m, {.dt_s = 0.5 * dt_crit(m), .fracture = false, .contacts = false});
+  sim.start();
+  const double e0 = sim.energy().total_J();
+  for (int s = 0; s < 3000; ++s) sim.step();
+  const EnergyAccount e = sim.energy();
+  EXPECT_GT(e.damping_dissipated_J, 0.9 * e0);  // most of the energy is gone ...
+  EXPECT_LT(e.mechanical_J(), 0.1 * e0);
+  EXPECT_LT(e.balance_error, 1e-3);             // ... and accounted for
+}
+
+TEST(EnergyAccounts, ExternalWorkBecomesMechanicalEnergy) {
+  Model m = verify::chain(5, 1e-3, verify::reference_material());
+  m.particles.inv_mass[0] = 0;
+  m.particles.inv_inertia[0] = 0;
+  Simulation sim(m, {.dt_s = 0.5 * dt_crit(m), .fracture = false, .contacts = false});
+  sim.add_load(std::make_unique<PointForces>(std::vector<std::uint32_t>{4},
+                                             [](double, std::size_t) { return Vec3{0.0, 1e-3, 0.0}; }));
+  sim.start();
+  for (int s = 0; s < 5000; ++s) sim.step();
+  const EnergyAccount e = sim.energy();
+  EXPECT_GT(e.external_work_J, 0);
+  EXPECT_NEAR(e.mechanical_J(), e.external_work_J, 1e-3 * e.external_work_J);
+}
+
+TEST(EnergyAccounts, DivergenceIsCaughtNotGrownInto) {
+  Model m = verify::fcc_block(2, 2, 2, 1e-4, verify::reference_material());
+  for (std::size_t i = 0; i < m.particles.size(); ++i) m.particles.vx[i] = 1e-6 * ((i % 3) - 1.0);
+  Simulation sim(m, {.dt_s = 1.5 * dt_crit(m), .fracture = false, .contacts = false});
+  RunLoopSettings s;
+  s.t_end_s = 5000 * sim.dt_s();
+  s.check_every_steps = 10;
+  const RunOutcome out = run_until(sim, s);
+  EXPECT_NE(out.status, RunStatus::completed);
+  EXPECT_NE(out.reason.find("instability"), std::string::npos) << out.reason;
+}
+
+}  // namespace
