@@ -16,15 +16,17 @@ std::string num(double v) {
 }
 void require(bool ok, const char* field, double value, const std::string& range) {
   if (!ok)
-    throw InputError(std::string("/load/") + field,
-                     std::string("load.") + field + " = " + num(value) + " is out of range; allowed " + range);
+    throw InputError(
+        std::string("/load/") + field,
+        std::string("load.") + field + " = " + num(value) + " is out of range; allowed " + range);
 }
 }  // namespace
 
 BoreholePressure::BoreholePressure(const ParticleStore& p, const BoreholeSettings& s,
                                    PressureFn pressure_Pa, double P_peak_Pa)
     : s_(s), pressure_(std::move(pressure_Pa)) {
-  require(s.hole_radius_m > 0 && std::isfinite(s.hole_radius_m), "hole_radius_m", s.hole_radius_m, "> 0");
+  require(s.hole_radius_m > 0 && std::isfinite(s.hole_radius_m), "hole_radius_m", s.hole_radius_m,
+          "> 0");
   require(s.wall_depth_m >= 0, "wall_depth_m", s.wall_depth_m, ">= 0 (0: one particle diameter)");
   require(s.stemming_m >= 0, "stemming_m", s.stemming_m, ">= 0");
   require(s.vod_m_s > 0 && std::isfinite(s.vod_m_s), "vod_m_s", s.vod_m_s, "> 0");
@@ -52,20 +54,22 @@ BoreholePressure::BoreholePressure(const ParticleStore& p, const BoreholeSetting
   for (std::uint32_t i = 0; i < p.size(); ++i) {
     const double rho = std::hypot(p.px[i] - s.axis_x_m, p.py[i] - s.axis_y_m);
     // rho >= R − r: a centre inside the hole means the hole radius does not match the scene.
-    if (rho >= s.hole_radius_m - p.radius[i] && rho < s.hole_radius_m + depth && p.pz[i] >= s_.z_rear_m &&
-        p.pz[i] <= z_charge_end_m_) {
+    if (rho >= s.hole_radius_m - p.radius[i] && rho < s.hole_radius_m + depth &&
+        p.pz[i] >= s_.z_rear_m && p.pz[i] <= z_charge_end_m_) {
       wall_.push_back(i);
       wall_arrival_s_.push_back(arrival_time_s(p.pz[i]));
     }
   }
   if (wall_.empty())
     throw InputError("/load/hole_radius_m",
-                     "borehole pressure: no particle lies within " + num(depth) + " m of the hole wall (R = " +
-                         num(s.hole_radius_m) + " m) along the charge; check the hole and the particle size");
+                     "borehole pressure: no particle lies within " + num(depth) +
+                         " m of the hole wall (R = " + num(s.hole_radius_m) +
+                         " m) along the charge; check the hole and the particle size");
   wall_area_m2_ = 2 * M_PI * s.hole_radius_m * (z_charge_end_m_ - s_.z_rear_m);
   tributary_m2_ = wall_area_m2_ / wall_.size();
-  const double wall_window = s.pulse_duration_s + (s.post_scope == PostPeakScope::borehole_wall && P_post_Pa_ > 0
-                                                       ? s.post_duration_s : 0.0);
+  const double wall_window =
+      s.pulse_duration_s +
+      (s.post_scope == PostPeakScope::borehole_wall && P_post_Pa_ > 0 ? s.post_duration_s : 0.0);
   wall_end_s_ = *std::max_element(wall_arrival_s_.begin(), wall_arrival_s_.end()) + wall_window;
   wall_work_.resize(wall_.size());
 
@@ -101,7 +105,8 @@ void BoreholePressure::apply(double t_s, ParticleStore& p) {
       const std::uint32_t i = wall_[k];
       const double t_local = t_s - wall_arrival_s_[k];
       double pr = 0;
-      if (t_local >= 0 && t_local < s_.pulse_duration_s) pr = pressure_(t_local);
+      if (t_local >= 0 && t_local < s_.pulse_duration_s)
+        pr = pressure_(t_local);
       else if (post_on_wall && t_local >= s_.pulse_duration_s &&
                t_local < s_.pulse_duration_s + s_.post_duration_s)
         pr = P_post_Pa_;

@@ -7,7 +7,8 @@
 // t_arrival = (z − z_rear)/VOD with p(t − t_arrival) for pulse_duration_s.
 //
 // Choices (documented because they set the load):
-//  - wall particles are those with radial distance R − r ≤ ρ < R + wall_depth (default: one diameter
+//  - wall particles are those with radial distance R − r ≤ ρ < R + wall_depth (default: one
+//  diameter
 //    of the largest particle), i.e. the first layer of particles around the hole, and with
 //    z_rear ≤ z ≤ z_front − stemming (the stemming length carries no pressure);
 //  - each wall particle carries an equal share of the charged wall area,

@@ -15,8 +15,9 @@ std::string num(double v) {
 }
 void require(bool ok, const char* field, double value, const std::string& range) {
   if (!ok)
-    throw InputError(std::string("/load/") + field,
-                     std::string("load.") + field + " = " + num(value) + " is out of range; allowed " + range);
+    throw InputError(
+        std::string("/load/") + field,
+        std::string("load.") + field + " = " + num(value) + " is out of range; allowed " + range);
 }
 }  // namespace
 
@@ -37,16 +38,17 @@ CrackPressure::CrackPressure(const CrackPressureSettings& s, CrackCubeFaces face
     patches.push_back({std::move(faces.bottom), -s.p0 * s.P_app_Pa});
   }
   if (s.returning_compressive) {
-    require(!faces.front.particles.empty(), "returning_compressive", 1, "only with front-face particles");
-    require(s.fc_start_s >= 0 && s.fc_duration_s > 0 && s.fc_fraction >= 0, "fc_duration_s", s.fc_duration_s,
-            "> 0 (start >= 0, fraction >= 0)");
+    require(!faces.front.particles.empty(), "returning_compressive", 1,
+            "only with front-face particles");
+    require(s.fc_start_s >= 0 && s.fc_duration_s > 0 && s.fc_fraction >= 0, "fc_duration_s",
+            s.fc_duration_s, "> 0 (start >= 0, fraction >= 0)");
     patches.push_back({std::move(faces.front), s.fc_fraction * s.P_app_Pa, s.fc_start_s,
                        s.fc_start_s + s.fc_duration_s});
   }
   if (s.returning_tensile) {
     require(!faces.rear.particles.empty(), "returning_tensile", 1, "only with rear-face particles");
-    require(s.rc_start_s >= 0 && s.rc_duration_s > 0 && s.rc_fraction >= 0, "rc_duration_s", s.rc_duration_s,
-            "> 0 (start >= 0, fraction >= 0)");
+    require(s.rc_start_s >= 0 && s.rc_duration_s > 0 && s.rc_fraction >= 0, "rc_duration_s",
+            s.rc_duration_s, "> 0 (start >= 0, fraction >= 0)");
     patches.push_back({std::move(faces.rear), s.rc_fraction * s.P_app_Pa, s.rc_start_s,
                        s.rc_start_s + s.rc_duration_s});
   }

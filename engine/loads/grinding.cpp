@@ -12,7 +12,8 @@ Grinding::Grinding(const ParticleStore& p, const GrindingSettings& s) : s_(s) {
   for (const auto& [field, v] : {std::pair{"axial_rate_m_per_s3", s.axial_rate_m_per_s3},
                                  std::pair{"tangential_rate_m_per_s3", s.tangential_rate_m_per_s3}})
     if (!(std::isfinite(v) && v >= 0))
-      throw InputError(std::string("/load/") + field, std::string("load.") + field + " = " + std::to_string(v) +
+      throw InputError(std::string("/load/") + field, std::string("load.") + field + " = " +
+                                                          std::to_string(v) +
                                                           " is out of range; allowed >= 0, finite");
   double zlo = 1e300, zhi = -1e300;
   for (std::uint32_t i = 0; i < p.size(); ++i) {

@@ -19,7 +19,8 @@ namespace brisance {
 
 struct GrindingSettings {
   double axis_x_m = 0, axis_y_m = 0;
-  double z_mid_m = std::numeric_limits<double>::quiet_NaN();  ///< NaN: middle of the particles' z extent
+  double z_mid_m =
+      std::numeric_limits<double>::quiet_NaN();  ///< NaN: middle of the particles' z extent
   double axial_rate_m_per_s3 = 1e9;
   double tangential_rate_m_per_s3 = 1e9;
   double t_start_s = 0;

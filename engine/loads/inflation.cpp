@@ -9,8 +9,9 @@ namespace brisance {
 
 Inflation::Inflation(const ParticleStore& p, const InflationSettings& s) : s_(s) {
   if (!(std::isfinite(s.rate_m_per_s3) && s.rate_m_per_s3 >= 0))
-    throw InputError("/load/rate_m_per_s3", "load.rate_m_per_s3 = " + std::to_string(s.rate_m_per_s3) +
-                                                " is out of range; allowed >= 0, finite");
+    throw InputError("/load/rate_m_per_s3",
+                     "load.rate_m_per_s3 = " + std::to_string(s.rate_m_per_s3) +
+                         " is out of range; allowed >= 0, finite");
   for (std::uint32_t i = 0; i < p.size(); ++i) {
     if (p.inv_mass[i] == 0) continue;
     particles_.push_back(i);

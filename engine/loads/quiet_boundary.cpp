@@ -17,11 +17,13 @@ std::string num(double v) {
 }
 void check(const QuietImpedance& z) {
   if (!(z.bulk_density_kg_m3 > 0 && std::isfinite(z.bulk_density_kg_m3)))
-    throw InputError("/load/quiet/bulk_density_kg_m3",
-                     "quiet boundary: bulk density = " + num(z.bulk_density_kg_m3) + " kg/m³; allowed > 0");
+    throw InputError(
+        "/load/quiet/bulk_density_kg_m3",
+        "quiet boundary: bulk density = " + num(z.bulk_density_kg_m3) + " kg/m³; allowed > 0");
   if (!(z.p_wave_speed_m_s > 0 && std::isfinite(z.p_wave_speed_m_s)))
-    throw InputError("/load/quiet/p_wave_speed_m_s",
-                     "quiet boundary: P-wave speed = " + num(z.p_wave_speed_m_s) + " m/s; allowed > 0");
+    throw InputError(
+        "/load/quiet/p_wave_speed_m_s",
+        "quiet boundary: P-wave speed = " + num(z.p_wave_speed_m_s) + " m/s; allowed > 0");
   if (!(z.shear_to_p_ratio >= 0 && z.shear_to_p_ratio <= 1))
     throw InputError("/load/quiet/shear_to_p_ratio",
                      "quiet boundary: c_s/c_p = " + num(z.shear_to_p_ratio) + "; allowed 0..1");
@@ -34,8 +36,9 @@ QuietBoundary QuietBoundary::mantle(const ParticleStore& p, const QuietMantleSet
     throw InputError("/load/quiet/outer_radius_m",
                      "quiet boundary: outer radius = " + num(s.outer_radius_m) + " m; allowed > 0");
   if (!(s.thickness_m >= 0))
-    throw InputError("/load/quiet/thickness_m",
-                     "quiet boundary: thickness = " + num(s.thickness_m) + " m; allowed >= 0 (0: one diameter)");
+    throw InputError(
+        "/load/quiet/thickness_m",
+        "quiet boundary: thickness = " + num(s.thickness_m) + " m; allowed >= 0 (0: one diameter)");
   QuietBoundary q;
   q.radial_ = true;
   q.axis_x_m_ = s.axis_x_m;
@@ -55,8 +58,9 @@ QuietBoundary QuietBoundary::mantle(const ParticleStore& p, const QuietMantleSet
     if (in) q.particles_.push_back(i);
   }
   if (q.particles_.empty())
-    throw InputError("/load/quiet", "quiet boundary: no particle in the mantle layer (outer radius " +
-                                        num(s.outer_radius_m) + " m, thickness " + num(thickness) + " m)");
+    throw InputError("/load/quiet",
+                     "quiet boundary: no particle in the mantle layer (outer radius " +
+                         num(s.outer_radius_m) + " m, thickness " + num(thickness) + " m)");
   const double length = std::isnan(s.length_m) ? zhi - zlo : s.length_m;
   const double area = 2 * M_PI * s.outer_radius_m * length / q.particles_.size();
   q.eta_n_ = s.impedance.bulk_density_kg_m3 * s.impedance.p_wave_speed_m_s * area;

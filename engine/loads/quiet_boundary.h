@@ -5,10 +5,12 @@
 // the lattice's wave speeds and A the particle's tributary share of the boundary area. For a
 // wave hitting the boundary at normal incidence this is the impedance of the missing
 // half-space, so the wave leaves instead of reflecting (exact for long waves; measured
-// reflection in tests/loads/test_quiet_boundary.cpp).
+// reflection in tests/loads/test_quiet_boundary.cpp: 2 % of the incident velocity amplitude for
+// the last FCC layer, 5 % for a one-diameter layer, against 101 % at a free end).
 //
-// Why dashpots and not graded velocity damping: a dashpot matched to ρc needs one layer and no
-// tuning; a graded layer needs several wavelengths of thickness to stay below 10 %.
+// Why dashpots and not the graded velocity damping of HiDEM: a dashpot matched to ρc needs one
+// layer and no tuning, whereas a damping layer reflects unless its grading is gentle over a
+// thickness comparable with the wavelength (tuned per pulse).
 // The dashpots are spread over the boundary layer (particles whose sphere comes within
 // `thickness` of the surface, default one largest diameter, or those tagged tag::quiet), each
 // with an equal share of the area, so the layer's total η is ρ c × boundary area. A layer
@@ -28,15 +30,15 @@
 namespace brisance {
 
 struct QuietImpedance {
-  double bulk_density_kg_m3 = 2400 * 0.74;  ///< assembly mass / volume
-  double p_wave_speed_m_s = 0;              ///< required (> 0): see lattice_p_wave_speed_m_s
+  double bulk_density_kg_m3 = 2400 * 0.74;        ///< assembly mass / volume
+  double p_wave_speed_m_s = 0;                    ///< required (> 0): see lattice_p_wave_speed_m_s
   double shear_to_p_ratio = 0.70710678118654752;  ///< c_s / c_p; 1/√2 for a lattice with ν ≈ 0
 };
 
 struct QuietMantleSettings {
   double axis_x_m = 0, axis_y_m = 0;
   double outer_radius_m = 0.07;
-  double thickness_m = 0;  ///< 0: one largest particle diameter
+  double thickness_m = 0;      ///< 0: one largest particle diameter
   bool use_quiet_tag = false;  ///< take the particles tagged tag::quiet instead of the radius test
   /// Loaded length for the mantle area; NaN: the particles' z extent.
   double length_m = std::numeric_limits<double>::quiet_NaN();

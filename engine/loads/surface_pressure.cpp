@@ -8,15 +8,16 @@
 
 namespace brisance {
 
-SurfacePressure::SurfacePressure(std::vector<PressurePatch> patches) : patches_(std::move(patches)) {
+SurfacePressure::SurfacePressure(std::vector<PressurePatch> patches)
+    : patches_(std::move(patches)) {
   std::size_t slots = 0;
   for (std::size_t k = 0; k < patches_.size(); ++k) {
     const PressurePatch& pp = patches_[k];
     const std::string field = "/load/patches/" + std::to_string(k);
     if (!pp.face.particles.empty() && !(pp.face.area_m2 > 0))
-      throw InputError(field + "/area_m2", "surface pressure: patch " + std::to_string(k) +
-                                               " has particles but area " + std::to_string(pp.face.area_m2) +
-                                               " m²; allowed > 0");
+      throw InputError(field + "/area_m2",
+                       "surface pressure: patch " + std::to_string(k) + " has particles but area " +
+                           std::to_string(pp.face.area_m2) + " m²; allowed > 0");
     if (std::abs(norm(pp.face.outward_normal) - 1) > 1e-9)
       throw InputError(field + "/outward_normal", "surface pressure: the normal of patch " +
                                                       std::to_string(k) + " must be a unit vector");
@@ -62,7 +63,8 @@ SurfaceFace box_face(const ParticleStore& p, int axis, bool high, double depth_m
   SurfaceFace f;
   for (std::uint32_t i = 0; i < p.size(); ++i) {
     const double x = (*c[axis])[i];
-    const bool in = high ? x + p.radius[i] > hi[axis] - depth_m : x - p.radius[i] < lo[axis] + depth_m;
+    const bool in =
+        high ? x + p.radius[i] > hi[axis] - depth_m : x - p.radius[i] < lo[axis] + depth_m;
     if (in) f.particles.push_back(i);
   }
   const int a1 = (axis + 1) % 3, a2 = (axis + 2) % 3;

@@ -15,8 +15,9 @@ std::string num(double v) {
 }
 void require(bool ok, const char* field, double value, const char* range) {
   if (!ok)
-    throw InputError(std::string("/load/") + field,
-                     std::string("load.") + field + " = " + num(value) + " is out of range; allowed " + range);
+    throw InputError(
+        std::string("/load/") + field,
+        std::string("load.") + field + " = " + num(value) + " is out of range; allowed " + range);
 }
 }  // namespace
 

@@ -21,12 +21,12 @@
 namespace brisance {
 
 struct TrivinoMohantyParameters {
-  double P_peak_Pa = 85e6;    ///< 35 / 85 / 166 MPa for 6 / 12 / 20 g/m PETN
-  double m_u_per_s = 45e5;    ///< maximum rise rate parameter
-  double m_d_per_s = 25e3;    ///< maximum decay rate parameter
-  double b_ratio = 2;         ///< b_u = b_d / b_ratio, ≥ 2 per Trivino & Mohanty
-  double alpha1 = 1e-6;       ///< relative error at t = 0
-  double alpha2 = 1e-2;       ///< relative error at the peak time t_d
+  double P_peak_Pa = 85e6;  ///< 35 / 85 / 166 MPa for 6 / 12 / 20 g/m PETN
+  double m_u_per_s = 45e5;  ///< maximum rise rate parameter
+  double m_d_per_s = 25e3;  ///< maximum decay rate parameter
+  double b_ratio = 2;       ///< b_u = b_d / b_ratio, ≥ 2 per Trivino & Mohanty
+  double alpha1 = 1e-6;     ///< relative error at t = 0
+  double alpha2 = 1e-2;     ///< relative error at the peak time t_d
 };
 
 class TrivinoMohanty {
@@ -58,9 +58,7 @@ class TrivinoMohanty {
 class RectangularPulse {
  public:
   RectangularPulse(double P_peak_Pa, double duration_s = 1e-6);
-  double pressure_Pa(double t_s) const {
-    return t_s >= 0 && t_s < duration_s_ ? P_peak_Pa_ : 0.0;
-  }
+  double pressure_Pa(double t_s) const { return t_s >= 0 && t_s < duration_s_ ? P_peak_Pa_ : 0.0; }
   double operator()(double t_s) const { return pressure_Pa(t_s); }
   double peak_time_s() const { return 0; }
   double peak_pressure_Pa() const { return P_peak_Pa_; }

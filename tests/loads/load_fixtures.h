@@ -10,26 +10,28 @@ namespace brisance::test {
 
 /// Rings of n_theta particles of diameter d at radius ring_radius around the z axis, n_z layers
 /// with centres at z = d/2 + k d. Returns the indices of the new particles.
-inline std::vector<std::uint32_t> add_rings(ParticleStore& p, double ring_radius_m, int n_theta, int n_z,
-                                            double d_m, double density = 2400) {
+inline std::vector<std::uint32_t> add_rings(ParticleStore& p, double ring_radius_m, int n_theta,
+                                            int n_z, double d_m, double density = 2400) {
   std::vector<std::uint32_t> ids;
   for (int k = 0; k < n_z; ++k)
     for (int j = 0; j < n_theta; ++j) {
       const double th = 2 * M_PI * (j + 0.5 * (k % 2)) / n_theta;
       ids.push_back(static_cast<std::uint32_t>(
-          p.add({ring_radius_m * std::cos(th), ring_radius_m * std::sin(th), 0.5 * d_m + k * d_m}, 0.5 * d_m,
-                density)));
+          p.add({ring_radius_m * std::cos(th), ring_radius_m * std::sin(th), 0.5 * d_m + k * d_m},
+                0.5 * d_m, density)));
     }
   return ids;
 }
 
 inline void clear_forces(ParticleStore& p) {
-  for (std::size_t i = 0; i < p.size(); ++i) p.fx[i] = p.fy[i] = p.fz[i] = p.tx[i] = p.ty[i] = p.tz[i] = 0;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    p.fx[i] = p.fy[i] = p.fz[i] = p.tx[i] = p.ty[i] = p.tz[i] = 0;
 }
 
 inline double kinetic_energy_J(const ParticleStore& p) {
   double e = 0;
-  for (std::size_t i = 0; i < p.size(); ++i) e += 0.5 * p.mass(i) * dot(p.velocity(i), p.velocity(i));
+  for (std::size_t i = 0; i < p.size(); ++i)
+    e += 0.5 * p.mass(i) * dot(p.velocity(i), p.velocity(i));
   return e;
 }
 

@@ -16,7 +16,7 @@
 namespace brisance {
 namespace {
 
-constexpr double kR = 5e-3, kD = 1e-3;  // hole radius, particle diameter
+constexpr double kR = 5e-3, kD = 1e-3;    // hole radius, particle diameter
 constexpr int kTheta = 32, kLayers = 40;  // 40 mm long
 
 struct RingScene {
@@ -69,14 +69,15 @@ TEST(BoreholePressure, TotalRadialForceIsPressureTimesWallArea) {
     radial_sum += dot(force(sc.p, i), radial(sc.p, i));
     net += force(sc.p, i);
     // Every force is radial.
-    EXPECT_NEAR(norm(force(sc.p, i) - dot(force(sc.p, i), radial(sc.p, i)) * radial(sc.p, i)), 0.0, 1e-9);
+    EXPECT_NEAR(norm(force(sc.p, i) - dot(force(sc.p, i), radial(sc.p, i)) * radial(sc.p, i)), 0.0,
+                1e-9);
   }
   const double expected = P * 2 * M_PI * kR * 30e-3;
   EXPECT_NEAR(radial_sum / expected, 1.0, 1e-12);
   EXPECT_LT(norm(net), 1e-10 * expected);  // full rings: the forces cancel
   // One particle's share is the equal tributary area.
-  EXPECT_NEAR(dot(force(sc.p, sc.inner[0]), radial(sc.p, sc.inner[0])), P * load.tributary_area_m2(),
-              1e-9 * P * load.tributary_area_m2());
+  EXPECT_NEAR(dot(force(sc.p, sc.inner[0]), radial(sc.p, sc.inner[0])),
+              P * load.tributary_area_m2(), 1e-9 * P * load.tributary_area_m2());
 }
 
 TEST(BoreholePressure, FrontArrivesAtVodAndEachHeightIsLoadedForThePulseDuration) {
@@ -91,8 +92,10 @@ TEST(BoreholePressure, FrontArrivesAtVodAndEachHeightIsLoadedForThePulseDuration
       const bool loaded = sc.p.pz[i] < 30e-3 && t >= t_arr && t < t_arr + s.pulse_duration_s;
       const double fr = dot(force(sc.p, i), radial(sc.p, i));
       if (std::abs(t - t_arr) < 1e-12 || std::abs(t - t_arr - s.pulse_duration_s) < 1e-12) continue;
-      if (loaded) EXPECT_GT(fr, 0) << "z " << sc.p.pz[i] << " t " << t;
-      else EXPECT_EQ(fr, 0) << "z " << sc.p.pz[i] << " t " << t;
+      if (loaded)
+        EXPECT_GT(fr, 0) << "z " << sc.p.pz[i] << " t " << t;
+      else
+        EXPECT_EQ(fr, 0) << "z " << sc.p.pz[i] << " t " << t;
     }
   }
   EXPECT_NEAR(load.arrival_time_s(14.6e-3), 2e-6, 1e-15);
@@ -125,14 +128,19 @@ TEST(BoreholePressure, PostPeakPushesAllParticlesOutwardForItsDuration) {
   // Particle in the outer ring, 20 mm up: front at 20/7300 s, pulse ends 1 µs later.
   std::uint32_t probe = sc.outer[0];
   for (std::uint32_t i : sc.outer)
-    if (std::abs(sc.p.pz[i] - 20.5e-3) < 1e-9) { probe = i; break; }
+    if (std::abs(sc.p.pz[i] - 20.5e-3) < 1e-9) {
+      probe = i;
+      break;
+    }
   const double t0 = sc.p.pz[probe] / s.vod_m_s + s.pulse_duration_s;
   const double area = M_PI * 0.25 * kD * kD;
   for (double t : {t0 - 0.1e-6, t0 + 0.1e-6, t0 + 29.9e-6, t0 + 30.1e-6}) {
     test::clear_forces(sc.p);
     load.apply(t, sc.p);
     const bool on = t > t0 && t < t0 + s.post_duration_s;
-    EXPECT_NEAR(dot(force(sc.p, probe), radial(sc.p, probe)), on ? P_post * area : 0.0, 1e-9 * P_post * area) << t;
+    EXPECT_NEAR(dot(force(sc.p, probe), radial(sc.p, probe)), on ? P_post * area : 0.0,
+                1e-9 * P_post * area)
+        << t;
   }
   // The stemming region is pushed too, timed by the charge end (fresh load: time runs forward).
   BoreholePressure again(sc.p, s, RectangularPulse(P, 1e-6), P);
@@ -184,11 +192,11 @@ TEST(BoreholePressure, WorkEqualsKineticEnergyOfFreeWallParticles) {
 }
 
 TEST(BoreholePressure, FindsTheWallOfABuiltCylinder) {
-  const nlohmann::json scene = {{"kind", "cylinder"},        {"size_mm", {1, 1, 1}},
+  const nlohmann::json scene = {{"kind", "cylinder"},          {"size_mm", {1, 1, 1}},
                                 {"particle_diameter_mm", 1.0}, {"particle_diameter_2_mm", 0.0},
-                                {"fraction_2", 0.0},          {"packing", "fcc"},
-                                {"bond_tolerance", 0.05},     {"beam_width_factor", 1.0},
-                                {"diameter_mm", 24.0},        {"length_mm", 12.0},
+                                {"fraction_2", 0.0},           {"packing", "fcc"},
+                                {"bond_tolerance", 0.05},      {"beam_width_factor", 1.0},
+                                {"diameter_mm", 24.0},         {"length_mm", 12.0},
                                 {"hole_diameter_mm", 6.0}};
   const Model m = build_scene(scene, verify::reference_material(), 1, nullptr);
   BoreholeSettings s;

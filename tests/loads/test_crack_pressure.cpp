@@ -25,8 +25,10 @@ struct Cube {
     const double zc = 0.5 * side;
     double zab = 1e300, zbe = -1e300;
     for (std::size_t i = 0; i < p.size(); ++i) {
-      if (p.pz[i] > zc) zab = std::min(zab, p.pz[i]);
-      else zbe = std::max(zbe, p.pz[i]);
+      if (p.pz[i] > zc)
+        zab = std::min(zab, p.pz[i]);
+      else
+        zbe = std::max(zbe, p.pz[i]);
     }
     for (std::uint32_t i = 0; i < p.size(); ++i) {
       if (p.px[i] > 0.5 * side) continue;

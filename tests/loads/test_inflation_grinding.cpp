@@ -33,7 +33,8 @@ TEST(Inflation, RadialOutwardAndGrowingLinearlyPerUnitMass) {
       const Vec3 f = force(p, i);
       const double rho = std::hypot(p.px[i], p.py[i]);
       const Vec3 r{p.px[i] / rho, p.py[i] / rho, 0};
-      EXPECT_NEAR(dot(f, r), p.mass(i) * s.rate_m_per_s3 * t, 1e-12 * p.mass(i) * s.rate_m_per_s3 * t);
+      EXPECT_NEAR(dot(f, r), p.mass(i) * s.rate_m_per_s3 * t,
+                  1e-12 * p.mass(i) * s.rate_m_per_s3 * t);
       EXPECT_NEAR(norm(f - dot(f, r) * r), 0.0, 1e-15);
     }
   }
@@ -71,7 +72,8 @@ TEST(Grinding, AxialCompressionTowardsTheMidPlaneAndClockwiseTorsion) {
       const double m = p.mass(i);
       const Vec3 r{p.px[i], p.py[i], 0};
       // Axial: towards the mid-plane with m · rate · t.
-      EXPECT_NEAR(f.z, (p.pz[i] > 3e-3 ? -1 : 1) * m * s.axial_rate_m_per_s3 * t, 1e-9 * m * 1e9 * t);
+      EXPECT_NEAR(f.z, (p.pz[i] > 3e-3 ? -1 : 1) * m * s.axial_rate_m_per_s3 * t,
+                  1e-9 * m * 1e9 * t);
       // Tangential: perpendicular to r, magnitude m · rate · t, clockwise seen from +z.
       const Vec3 ft{f.x, f.y, 0};
       EXPECT_NEAR(dot(ft, r), 0.0, 1e-12 * norm(ft) * norm(r));
@@ -83,7 +85,8 @@ TEST(Grinding, AxialCompressionTowardsTheMidPlaneAndClockwiseTorsion) {
 
 TEST(Grinding, ForcesGrowLinearlyAndDoPositiveWork) {
   ParticleStore p = rings();
-  Grinding load(p, {.axial_rate_m_per_s3 = 1e11, .tangential_rate_m_per_s3 = 1e11, .t_start_s = 1e-6});
+  Grinding load(p,
+                {.axial_rate_m_per_s3 = 1e11, .tangential_rate_m_per_s3 = 1e11, .t_start_s = 1e-6});
   test::clear_forces(p);
   load.apply(0.5e-6, p);
   EXPECT_EQ(norm(force(p, 0)), 0.0);  // before t_start

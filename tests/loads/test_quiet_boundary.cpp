@@ -22,14 +22,15 @@ constexpr double kD = 1e-4;
 enum class End { free, quiet };
 
 struct Reflection {
-  double coefficient = 0;      ///< reflected / incident peak of the station-averaged v_z
+  double coefficient = 0;        ///< reflected / incident peak of the station-averaged v_z
   double absorbed_fraction = 0;  ///< −(quiet work) / (work of the source)
   double c_lattice = 0, c_reference = 0;
 };
 
-/// cross×cross×cells FCC bar, a sin² force pulse pulse_cells long on the z = 0 face, a station at mid
-/// length; the far end is free or quiet (dashpots on the particles within `layer_depth` of it).
-Reflection run_bar(End end, double layer_depth_m, int cells = 80, int cross = 3, int pulse_cells = 20) {
+/// cross×cross×cells FCC bar, a sin² force pulse pulse_cells long on the z = 0 face, a station at
+/// mid length; the far end is free or quiet (dashpots on the particles within `layer_depth` of it).
+Reflection run_bar(End end, double layer_depth_m, int cells = 80, int cross = 3,
+                   int pulse_cells = 20) {
   Model m = verify::fcc_block(cross, cross, cells, kD, verify::reference_material());
   ParticleStore& p = m.particles;
   const double a = kD * std::sqrt(2.0);
@@ -37,7 +38,8 @@ Reflection run_bar(End end, double layer_depth_m, int cells = 80, int cross = 3,
   double k_dz2 = 0, mass = 0, zmin = 1e300, zmax = -1e300;
   for (std::size_t b = 0; b < m.beams.size(); ++b) {
     const double dz = m.beams.rest_length[b] * m.beams.az[b];
-    k_dz2 += beam_stiffness(m.section, m.beams.rest_length[b], m.beams.stiffness_factor[b]).axial * dz * dz;
+    k_dz2 += beam_stiffness(m.section, m.beams.rest_length[b], m.beams.stiffness_factor[b]).axial *
+             dz * dz;
   }
   for (std::size_t i = 0; i < p.size(); ++i) {
     mass += p.mass(i);
@@ -56,7 +58,9 @@ Reflection run_bar(End end, double layer_depth_m, int cells = 80, int cross = 3,
   }
   Adjacency adj;
   adj.build(p.size(), m.beams);
-  Simulation sim(m, {.dt_s = 0.5 * stable_timestep(m, adj, 0.0).dt_crit_s, .fracture = false, .contacts = false});
+  Simulation sim(
+      m,
+      {.dt_s = 0.5 * stable_timestep(m, adj, 0.0).dt_crit_s, .fracture = false, .contacts = false});
   const double F0 = 1e-3;
   auto src = std::make_unique<PointForces>(source, [&](double t, std::size_t) {
     const double s = t < tau ? std::sin(M_PI * t / tau) : 0.0;
@@ -92,15 +96,20 @@ Reflection run_bar(End end, double layer_depth_m, int cells = 80, int cross = 3,
     double v = 0;
     for (std::uint32_t i : station) v += p.vz[i];
     v /= station.size();
-    if (t <= t_incident_end) incident = std::max(incident, v);
-    else if (std::abs(v) > std::abs(reflected)) reflected = v;
+    if (t <= t_incident_end)
+      incident = std::max(incident, v);
+    else if (std::abs(v) > std::abs(reflected))
+      reflected = v;
   }
   out.coefficient = reflected / incident;
   if (quiet_view) out.absorbed_fraction = -quiet_view->work_J() / src_view->work_J();
-  std::printf("[quiet boundary] %s end (layer depth %.2f d): reflected/incident = %+.4f, absorbed %.3f of the "
-              "source work; %zu particles, %llu steps; c estimate / reference = %.4f\n",
-              end == End::free ? "free" : "quiet", layer_depth_m / kD, out.coefficient, out.absorbed_fraction,
-              p.size(), static_cast<unsigned long long>(sim.steps()), out.c_lattice / out.c_reference);
+  std::printf(
+      "[quiet boundary] %s end (layer depth %.2f d): reflected/incident = %+.4f, absorbed %.3f of "
+      "the "
+      "source work; %zu particles, %llu steps; c estimate / reference = %.4f\n",
+      end == End::free ? "free" : "quiet", layer_depth_m / kD, out.coefficient,
+      out.absorbed_fraction, p.size(), static_cast<unsigned long long>(sim.steps()),
+      out.c_lattice / out.c_reference);
   return out;
 }
 
@@ -109,7 +118,8 @@ TEST(QuietBoundary, LatticeSpeedEstimateMatchesTheFccReference) {
   double k_dz2 = 0, mass = 0;
   for (std::size_t b = 0; b < m.beams.size(); ++b) {
     const double dz = m.beams.rest_length[b] * m.beams.az[b];
-    k_dz2 += beam_stiffness(m.section, m.beams.rest_length[b], m.beams.stiffness_factor[b]).axial * dz * dz;
+    k_dz2 += beam_stiffness(m.section, m.beams.rest_length[b], m.beams.stiffness_factor[b]).axial *
+             dz * dz;
   }
   for (std::size_t i = 0; i < m.particles.size(); ++i) mass += m.particles.mass(i);
   // Equal for w = d (isotropic beams) in the bulk; the free faces' missing beams make the

@@ -22,11 +22,16 @@ struct MantleRun {
 
 MantleRun run_disk(bool quiet) {
   const double R = 10e-3, Rh = 1e-3, L = 2e-3, d = 0.5e-3;
-  const nlohmann::json scene = {{"kind", "cylinder"},          {"size_mm", {1, 1, 1}},
-                                {"particle_diameter_mm", d * 1e3}, {"particle_diameter_2_mm", 0.0},
-                                {"fraction_2", 0.0},            {"packing", "fcc"},
-                                {"bond_tolerance", 0.05},       {"beam_width_factor", 1.0},
-                                {"diameter_mm", 2 * R * 1e3},   {"length_mm", L * 1e3},
+  const nlohmann::json scene = {{"kind", "cylinder"},
+                                {"size_mm", {1, 1, 1}},
+                                {"particle_diameter_mm", d * 1e3},
+                                {"particle_diameter_2_mm", 0.0},
+                                {"fraction_2", 0.0},
+                                {"packing", "fcc"},
+                                {"bond_tolerance", 0.05},
+                                {"beam_width_factor", 1.0},
+                                {"diameter_mm", 2 * R * 1e3},
+                                {"length_mm", L * 1e3},
                                 {"hole_diameter_mm", 2 * Rh * 1e3}};
   Model m = build_scene(scene, verify::reference_material(), 1, nullptr);
   const double c = lattice_p_wave_speed_m_s(m);
@@ -34,13 +39,16 @@ MantleRun run_disk(bool quiet) {
   for (std::size_t i = 0; i < m.particles.size(); ++i) mass += m.particles.mass(i);
   Adjacency adj;
   adj.build(m.particles.size(), m.beams);
-  Simulation sim(m, {.dt_s = 0.5 * stable_timestep(m, adj, 0.0).dt_crit_s, .fracture = false, .contacts = false});
+  Simulation sim(
+      m,
+      {.dt_s = 0.5 * stable_timestep(m, adj, 0.0).dt_crit_s, .fracture = false, .contacts = false});
   BoreholeSettings b;
   b.hole_radius_m = Rh;
   b.stemming_m = 0;
   b.vod_m_s = 1e9;  // the whole wall at once: a cylindrical wave
   b.pulse_duration_s = 0.5e-6;
-  auto bore = std::make_unique<BoreholePressure>(m.particles, b, RectangularPulse(1e6, 0.5e-6), 1e6);
+  auto bore =
+      std::make_unique<BoreholePressure>(m.particles, b, RectangularPulse(1e6, 0.5e-6), 1e6);
   const BoreholePressure* bore_view = bore.get();
   sim.add_load(std::move(bore));
   const QuietBoundary* q_view = nullptr;
@@ -62,10 +70,12 @@ MantleRun run_disk(bool quiet) {
   r.input_J = bore_view->work_J();
   r.absorbed_J = q_view ? -q_view->work_J() : 0.0;
   r.left_J = sim.energy().mechanical_J();
-  std::printf("[quiet mantle] %s: input %.3e J, absorbed %.3e J, left in the disk %.3e J (%.1f %%); %zu particles, "
-              "%llu steps\n",
-              quiet ? "quiet" : "free", r.input_J, r.absorbed_J, r.left_J, 100 * r.left_J / r.input_J,
-              m.particles.size(), static_cast<unsigned long long>(sim.steps()));
+  std::printf(
+      "[quiet mantle] %s: input %.3e J, absorbed %.3e J, left in the disk %.3e J (%.1f %%); %zu "
+      "particles, "
+      "%llu steps\n",
+      quiet ? "quiet" : "free", r.input_J, r.absorbed_J, r.left_J, 100 * r.left_J / r.input_J,
+      m.particles.size(), static_cast<unsigned long long>(sim.steps()));
   return r;
 }
 

@@ -16,8 +16,8 @@ struct Sample {
   double t_s, p_rel;
 };
 constexpr Sample kReference[] = {
-    {0.0, 9.9970473767398992e-07},  {0.2e-6, 0.30139649185714417}, {0.5e-6, 0.97018691558055627},
-    {1e-6, 0.99979359137695309},    {2e-6, 0.99831167139616352},   {10e-6, 0.92753514040721359},
+    {0.0, 9.9970473767398992e-07}, {0.2e-6, 0.30139649185714417}, {0.5e-6, 0.97018691558055627},
+    {1e-6, 0.99979359137695309},   {2e-6, 0.99831167139616352},   {10e-6, 0.92753514040721359},
     {50e-6, 0.12569864928072648},
 };
 
@@ -35,7 +35,8 @@ TEST(TrivinoMohanty, MatchesIndependentEvaluationAtSeveralTimes) {
   prm.P_peak_Pa = 85e6;
   const TrivinoMohanty tm(prm);
   for (const Sample& s : kReference)
-    EXPECT_NEAR(tm.pressure_Pa(s.t_s) / prm.P_peak_Pa, s.p_rel, 1e-9 * s.p_rel + 1e-15) << "t = " << s.t_s;
+    EXPECT_NEAR(tm.pressure_Pa(s.t_s) / prm.P_peak_Pa, s.p_rel, 1e-9 * s.p_rel + 1e-15)
+        << "t = " << s.t_s;
 }
 
 TEST(TrivinoMohanty, Alpha1IsTheRelativeValueAtTimeZero) {
