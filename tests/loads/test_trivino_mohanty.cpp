@@ -98,11 +98,11 @@ TEST(TrivinoMohanty, DecaysLikeTheGaussianOfWidthOneOverBd) {
   EXPECT_LT(tm.pressure_Pa(2.2 * tm.t_u_s()), 1e-30);  // the flat top has collapsed
 }
 
-TEST(TrivinoMohanty, SlowerRiseRateGivesLaterPeak) {
-  TrivinoMohantyParameters slow;  // the listing's commented "rise time 7.85 µs" choice
-  slow.m_u_per_s = 5e5;
-  slow.m_d_per_s = 20e3;
-  const TrivinoMohanty a, b(slow);
+TEST(TrivinoMohanty, LowerRiseRateGivesLaterPeak) {
+  TrivinoMohantyParameters gentle;  // the listing's commented "rise time 7.85 µs" choice
+  gentle.m_u_per_s = 5e5;
+  gentle.m_d_per_s = 20e3;
+  const TrivinoMohanty a, b(gentle);
   EXPECT_GT(b.peak_time_s(), 3 * a.peak_time_s());
 }
 
