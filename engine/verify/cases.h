@@ -11,6 +11,17 @@ inline VerificationResult started(std::string name, std::string quantity) {
   return r;
 }
 
+/// Fills in the measured figures; `passed` is the case's whole verdict (error within tolerance
+/// and any further condition it checks).
+inline void conclude(VerificationResult& r, double measured, double reference, double error,
+                     double tolerance, bool passed) {
+  r.measured = measured;
+  r.reference = reference;
+  r.error = error;
+  r.tolerance = tolerance;
+  r.passed = passed;
+}
+
 VerificationResult stiffness_matrix();
 VerificationResult cantilever();
 VerificationResult fracture_threshold();

@@ -80,11 +80,7 @@ VerificationResult stiffness_matrix() {
     }
     worst = std::max(worst, std::sqrt(diff2 / ref2));
   }
-  r.measured = worst;
-  r.reference = 0;
-  r.error = worst;
-  r.tolerance = 1e-6;
-  r.passed = worst <= r.tolerance;
+  conclude(r, worst, 0, worst, 1e-6, worst <= 1e-6);
   r.note = "motions of 1e-7 (relative); residual is the co-rotational O(amplitude) nonlinearity";
   return r;
 }
@@ -124,11 +120,8 @@ VerificationResult cantilever() {
   const double defl_ref = P * L * L * L / (3 * EI);
   const double rot_ref = P * L * L / (2 * EI);
   const double e1 = defl / defl_ref - 1, e2 = rot / rot_ref - 1;
-  r.measured = defl / defl_ref;
-  r.reference = 1.0;
-  r.error = std::max(std::abs(e1), std::abs(e2));
-  r.tolerance = 5e-3;
-  r.passed = r.error <= r.tolerance;
+  const double err = std::max(std::abs(e1), std::abs(e2));
+  conclude(r, defl / defl_ref, 1.0, err, 5e-3, err <= 5e-3);
   std::ostringstream note;
   note << "10 beams, clamped root; rotation ratio " << rot / rot_ref << "; " << sim.steps()
        << " steps of dynamic relaxation";
@@ -166,12 +159,10 @@ VerificationResult fracture_threshold() {
     const double mid = 0.5 * (lo + hi);
     (breaks(mid, 0).first ? hi : lo) = mid;
   }
-  r.measured = 0.5 * (lo + hi) / eps;
-  r.reference = 1.0;
-  r.error = std::abs(r.measured - 1.0);
-  r.tolerance = 1e-6;
-  r.passed = below && above.first && above.second && bend_below && bend_above &&
-             r.error <= r.tolerance;
+  const double ratio = 0.5 * (lo + hi) / eps;
+  conclude(r, ratio, 1.0, std::abs(ratio - 1.0), 1e-6,
+           below && above.first && above.second && bend_below && bend_above &&
+               std::abs(ratio - 1.0) <= 1e-6);
   std::ostringstream note;
   note << "0.99ε " << (below ? "intact" : "BROKE") << ", 1.01ε " << (above.first ? "broke" : "INTACT")
        << (above.second ? " and stayed broken" : " and HEALED") << "; bending 0.99 "

@@ -50,11 +50,7 @@ VerificationResult restitution() {
     worst = std::max(worst, std::abs(ratio / e - 1));
     note << "e=" << e << ": " << ratio << "; ";
   }
-  r.measured = measured_05;
-  r.reference = 0.5;
-  r.error = worst;
-  r.tolerance = 0.02;
-  r.passed = worst <= r.tolerance;
+  conclude(r, measured_05, 0.5, worst, 0.02, worst <= 0.02);
   r.note = note.str() + "linear spring–dashpot, head-on";
   return r;
 }
@@ -93,11 +89,8 @@ VerificationResult fragments() {
       p.size(), m.beams.i.data(), m.beams.j.data(), m.beams.intact.data(), m.beams.size());
   std::vector<std::uint64_t> got = labels.size;
   std::sort(got.begin(), got.end());
-  r.measured = static_cast<double>(got.size());
-  r.reference = static_cast<double>(expected.size());
-  r.error = got == expected ? 0.0 : 1.0;
-  r.tolerance = 0;
-  r.passed = got == expected;
+  conclude(r, static_cast<double>(got.size()), static_cast<double>(expected.size()),
+           got == expected ? 0.0 : 1.0, 0, got == expected);
   std::ostringstream note;
   note << "4 blocks of " << expected_blocks[0] << "/" << expected_blocks[1] << "/"
        << expected_blocks[2] << "/" << expected_blocks[3] << " particles + " << n_freed
@@ -125,11 +118,7 @@ VerificationResult determinism_threads() {
     return keep.dump();
   };
   const std::string one = fingerprint(1), two = fingerprint(2);
-  r.measured = one == two ? 1.0 : 0.0;
-  r.reference = 1.0;
-  r.error = one == two ? 0.0 : 1.0;
-  r.tolerance = 0;
-  r.passed = one == two;
+  conclude(r, one == two ? 1.0 : 0.0, 1.0, one == two ? 0.0 : 1.0, 0, one == two);
   r.note = "random packing under expansion (fractures and contacts); compares fragments, "
            "energies and the bitwise state hash";
   return r;

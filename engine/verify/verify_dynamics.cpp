@@ -101,11 +101,8 @@ VerificationResult wave_speed() {
     }
   }
   const double t1 = sum_tv[0] / sum_v[0], t2 = sum_tv[1] / sum_v[1];
-  r.measured = (zs[1] - zs[0]) / (t2 - t1);
-  r.reference = c_ref;
-  r.error = std::abs(r.measured / c_ref - 1);
-  r.tolerance = 0.02;
-  r.passed = r.error <= r.tolerance;
+  const double c = (zs[1] - zs[0]) / (t2 - t1);
+  conclude(r, c, c_ref, std::abs(c / c_ref - 1), 0.02, std::abs(c / c_ref - 1) <= 0.02);
   std::ostringstream note;
   note << "pulse-centroid arrival at 40 and 80 cells; " << p.size() << " particles, "
        << sim.steps() << " steps; bulk √(12E/πρ) = " << std::sqrt(12 * mat.E_Pa / (M_PI * mat.density_kg_m3))
@@ -148,11 +145,7 @@ VerificationResult rigid_rotation() {
   sim.start();
   for (int s = 0; s < 2000; ++s) sim.step();
   worst = std::max(worst, max_deformation(m));
-  r.measured = worst;
-  r.reference = 0;
-  r.error = worst;
-  r.tolerance = 1e-9;
-  r.passed = worst < r.tolerance && sim.broken_beams() == 0;
+  conclude(r, worst, 0, worst, 1e-9, worst < 1e-9 && sim.broken_beams() == 0);
   std::ostringstream note;
   note << "rotations 30–360° about random axes, then 2000 steps spinning; broken beams: "
        << sim.broken_beams();
@@ -195,11 +188,7 @@ VerificationResult energy_conservation() {
     last += samples[samples.size() - 1 - k];
   }
   const double drift = std::abs(last - first) / window / e0;
-  r.measured = drift;
-  r.reference = 0;
-  r.error = drift;
-  r.tolerance = 1e-4;
-  r.passed = sim.steps() == static_cast<std::uint64_t>(steps) && drift <= r.tolerance;
+  conclude(r, drift, 0, drift, 1e-4, sim.steps() == static_cast<std::uint64_t>(steps) && drift <= 1e-4);
   std::ostringstream note;
   note << p.size() << " particles, dt = 0.5 dt_crit; bounded oscillation max |E−E0|/E0 = "
        << max_dev;
@@ -245,12 +234,9 @@ VerificationResult stability_limit() {
   } catch (const std::exception& e) {
     refusal = e.what();
   }
-  r.measured = below.max_balance_error;
-  r.reference = 0;
-  r.error = below.max_balance_error;
-  r.tolerance = 5.0;
   const bool caught = above.status == RunStatus::unstable || above.status == RunStatus::non_finite;
-  r.passed = below.status == RunStatus::completed && caught && refused;
+  conclude(r, below.max_balance_error, 0, below.max_balance_error, 5.0,
+           below.status == RunStatus::completed && caught && refused);
   std::ostringstream note;
   note << "0.9: " << to_string(below.status) << " after " << steps_below << " steps; 1.1: "
        << to_string(above.status) << " at step " << steps_above << "; guard: "
