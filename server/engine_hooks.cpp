@@ -2,6 +2,7 @@
 
 #include "engine/analysis/fit_api.h"
 #include "engine/io/job_schema.h"
+#include "engine/scene/scene_builder.h"
 
 namespace brisance::server {
 
@@ -33,6 +34,9 @@ EngineHooks engine_hooks() {
   };
   h.fit_ns = [](const nlohmann::json& n_s, const nlohmann::json& options) {
     return analysis::fit_ns_json(n_s, fit_options(options));
+  };
+  h.estimate_particles = [](const nlohmann::json& job) {
+    return estimate_scene(job.at("scene")).particles;
   };
   h.plot_svg = [](const nlohmann::json& result) { return analysis::plot_svg(result); };
   return h;

@@ -2,6 +2,7 @@
 // The engine functions the service calls, gathered so tests can replace the simulation with a
 // fast stand-in while everything else (validation, HTTP, store) stays real. The service uses
 // only these public engine entry points.
+#include <cstdint>
 #include <functional>
 #include <string>
 
@@ -23,6 +24,8 @@ struct EngineHooks {
   /// parameters (fine_mm, inter_mm, x_min_mm, fit). Returns the `fit`/`regions` document.
   std::function<nlohmann::json(const std::string& csv_text, const nlohmann::json& options)> fit_sieve;
   std::function<nlohmann::json(const nlohmann::json& n_s, const nlohmann::json& options)> fit_ns;
+  /// Particles the validated job's scene would hold, estimated without building it.
+  std::function<std::uint64_t(const nlohmann::json& job)> estimate_particles;
   /// SVG of n(s) and MPF for a result document.
   std::function<std::string(const nlohmann::json& result)> plot_svg;
 };

@@ -84,6 +84,21 @@ Submission JobService::submit(const std::string& body,
   } catch (const InputError& e) {
     throw ApiError(400, "invalid_job", e.what(), e.pointer());
   }
+  if (limits_.max_particles > 0 && engine_.estimate_particles) {
+    std::uint64_t n = 0;
+    try {
+      n = engine_.estimate_particles(valid);
+    } catch (const InputError& e) {
+      throw ApiError(400, "invalid_job", e.what(), e.pointer());
+    }
+    if (n > limits_.max_particles)
+      throw ApiError(400, "too_many_particles",
+                     "the scene would hold about " + std::to_string(n) +
+                         " particles, above this service's limit of " +
+                         std::to_string(limits_.max_particles) +
+                         " (--max-particles); use larger particles or a smaller scene",
+                     "/scene/particle_diameter_mm");
+  }
   NewJob row;
   row.name = valid.value("name", "unnamed");
   row.spec_json = valid.dump();

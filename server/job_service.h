@@ -18,6 +18,9 @@ namespace brisance::server {
 
 struct ServiceLimits {
   std::int64_t max_queue = 1000;  ///< queued jobs; beyond it POST /jobs answers 503
+  /// Scenes estimated above this many particles are refused at submission (0: no limit
+  /// beyond the job's own limits.max_particles).
+  std::uint64_t max_particles = 0;
   int max_list_limit = 1000;
 };
 

@@ -51,8 +51,46 @@ std::int64_t path_id(const httplib::Request& req) {
   }
 }
 
+std::string percent_decode(std::string_view s) {
+  auto hex = [](char c) -> int {
+    if (c >= '0' && c <= '9') return c - '0';
+    if (c >= 'a' && c <= 'f') return c - 'a' + 10;
+    if (c >= 'A' && c <= 'F') return c - 'A' + 10;
+    return -1;
+  };
+  std::string out;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    if (s[i] == '+') {
+      out += ' ';
+    } else if (s[i] == '%' && i + 2 < s.size() && hex(s[i + 1]) >= 0 && hex(s[i + 2]) >= 0) {
+      out += static_cast<char>(hex(s[i + 1]) * 16 + hex(s[i + 2]));
+      i += 2;
+    } else {
+      out += s[i];
+    }
+  }
+  return out;
+}
+
+// The query string of the raw target, split at the first '=' of each pair. (httplib keeps only
+// the text after the last '=', so "scene=a=b" would arrive as scene=b and hide what was sent.)
 std::multimap<std::string, std::string> params_of(const httplib::Request& req) {
-  return {req.params.begin(), req.params.end()};
+  std::multimap<std::string, std::string> out;
+  auto q = req.target.find('?');
+  if (q == std::string::npos) return out;
+  std::string_view rest(req.target);
+  rest.remove_prefix(q + 1);
+  while (!rest.empty()) {
+    auto amp = rest.find('&');
+    std::string_view pair = rest.substr(0, amp);
+    rest = amp == std::string_view::npos ? std::string_view() : rest.substr(amp + 1);
+    if (pair.empty()) continue;
+    auto eq = pair.find('=');
+    std::string key = percent_decode(pair.substr(0, eq));
+    std::string value = eq == std::string_view::npos ? "" : percent_decode(pair.substr(eq + 1));
+    out.emplace(std::move(key), std::move(value));
+  }
+  return out;
 }
 
 bool wants_html(const httplib::Request& req) {
@@ -62,9 +100,12 @@ bool wants_html(const httplib::Request& req) {
   return html != std::string::npos && (json == std::string::npos || html < json);
 }
 
-int int_param(const httplib::Request& req, const char* key, int fallback, long lo, long hi) {
-  if (!req.has_param(key)) return fallback;
-  std::string v = req.get_param_value(key);
+using Params = std::multimap<std::string, std::string>;
+
+int int_param(const Params& params, const char* key, int fallback, long lo, long hi) {
+  auto it = params.find(key);
+  if (it == params.end()) return fallback;
+  const std::string& v = it->second;
   try {
     std::size_t used = 0;
     long x = std::stol(v, &used);
@@ -163,14 +204,18 @@ std::vector<RouteSpec> register_routes(httplib::Server& svr, JobService& service
     send_json(res, s.created ? 202 : 200, job_ack_json(s.job));
   });
   add("GET", "/v1/jobs", [&](const httplib::Request& req, httplib::Response& res) {
-    for (const auto& [k, v] : req.params)
+    const Params params = params_of(req);
+    for (const auto& [k, v] : params) {
       if (k != "state" && k != "after" && k != "limit")
         throw ApiError(400, "invalid_parameter",
                        "unknown query parameter '" + k + "'; allowed: state, after, limit", k);
+      if (params.count(k) > 1)
+        throw ApiError(400, "invalid_parameter", "query parameter " + k + " is given more than once", k);
+    }
     std::optional<std::string> state;
-    if (req.has_param("state")) state = req.get_param_value("state");
-    int limit = int_param(req, "limit", 100, 1, 1000);
-    std::int64_t after = int_param(req, "after", 0, 0, 2'000'000'000);
+    if (auto it = params.find("state"); it != params.end()) state = it->second;
+    int limit = int_param(params, "limit", 100, 1, 1000);
+    std::int64_t after = int_param(params, "after", 0, 0, 2'000'000'000);
     auto jobs = service.list(state, after, limit);
     nlohmann::json out = {{"jobs", nlohmann::json::array()}, {"next", nullptr}};
     for (const auto& j : jobs) out["jobs"].push_back(job_json({j, std::nullopt}));

@@ -16,6 +16,7 @@ ServiceApp::ServiceApp(ServeOptions options, EngineHooks engine)
 ServiceApp::~ServiceApp() { stop(); }
 
 int ServiceApp::start() {
+  lock_ = std::make_unique<InstanceLock>(options_.db_path);
   store_ = std::make_unique<Store>(StoreOptions{options_.db_path});
   recovery_ = store_->recover_interrupted(options_.max_attempts);
 
@@ -25,7 +26,7 @@ int ServiceApp::start() {
   wo.progress_save_interval_s = options_.progress_save_interval_s;
   workers_ = std::make_unique<WorkerPool>(*store_, engine_.run, wo);
   service_ = std::make_unique<JobService>(*store_, *workers_, engine_,
-                                          ServiceLimits{options_.max_queue});
+                                          ServiceLimits{options_.max_queue, options_.max_particles});
 
   http_ = std::make_unique<httplib::Server>();
   int n = options_.http_threads;
@@ -35,6 +36,12 @@ int ServiceApp::start() {
   http_->set_keep_alive_max_count(1000);
   // Without TCP_NODELAY, Nagle's algorithm and delayed ACKs hold each small response ~40 ms.
   http_->set_tcp_nodelay(true);
+  // httplib's default socket options add SO_REUSEPORT, which lets a second server bind the same
+  // port and silently take half the connections; keep only SO_REUSEADDR (quick restarts).
+  http_->set_socket_options([](socket_t sock) {
+    int yes = 1;
+    setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, reinterpret_cast<const void*>(&yes), sizeof(yes));
+  });
   http_->set_keep_alive_timeout(2);
   http_->set_read_timeout(10);
   http_->set_write_timeout(10);

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "server/engine_hooks.h"
+#include "server/instance_lock.h"
 #include "server/job_service.h"
 #include "server/routes.h"
 #include "server/store.h"
@@ -26,6 +27,7 @@ struct ServeOptions {
   int workers = 1;
   int threads_per_job = 0;
   std::int64_t max_queue = 1000;
+  std::uint64_t max_particles = 5'000'000;  ///< per job, estimated at submission; 0: no cap
   std::optional<std::string> token;
   std::size_t max_body_bytes = 1 << 20;
   int http_threads = 8;
@@ -41,7 +43,8 @@ class ServiceApp {
   ServiceApp(const ServiceApp&) = delete;
   ServiceApp& operator=(const ServiceApp&) = delete;
 
-  /// Opens the store (migrating it), re-queues interrupted jobs, binds, starts the workers and
+  /// Locks the database against a second service, opens the store (migrating it), re-queues
+  /// interrupted jobs, binds, starts the workers and
   /// the listener. Returns the bound port. Throws StoreError / std::runtime_error.
   int start();
   /// Stops accepting requests, lets running jobs finish for the grace period, re-queues the rest.
@@ -56,6 +59,7 @@ class ServiceApp {
  private:
   ServeOptions options_;
   EngineHooks engine_;
+  std::unique_ptr<InstanceLock> lock_;
   std::unique_ptr<Store> store_;
   std::unique_ptr<WorkerPool> workers_;
   std::unique_ptr<JobService> service_;

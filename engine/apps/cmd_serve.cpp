@@ -1,5 +1,6 @@
 #include "engine/apps/cmd_serve.h"
 
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 
@@ -21,6 +22,8 @@ The job service: submit jobs with curl, watch them, query stored results (README
   --threads N          OpenMP threads per simulation (default 0 = OpenMP default)
   --max-queue N        queued jobs accepted before POST /v1/jobs answers 503 (default 1000)
   --max-body BYTES     largest request body; larger ones get 413 (default 1048576)
+  --max-particles N    refuse jobs whose scene is estimated above N particles (default
+                       5000000; 0 = only the job's own limits.max_particles)
   --token T            require 'Authorization: Bearer T' on every request
                        (or set BRISANCE_TOKEN in the environment)
   --http-threads N     threads answering HTTP requests (default 8)
@@ -59,6 +62,9 @@ int cmd_serve(int argc, char** argv) {
       o.max_queue = cli::parse_int("--max-queue", v, 1, 10'000'000);
     } else if (cli::option_value(argc, argv, i, "--max-body", v)) {
       o.max_body_bytes = static_cast<std::size_t>(cli::parse_int("--max-body", v, 1024, 1L << 30));
+    } else if (cli::option_value(argc, argv, i, "--max-particles", v)) {
+      o.max_particles = static_cast<std::uint64_t>(
+          cli::parse_int("--max-particles", v, 0, 4'000'000'000'000'000'000L));
     } else if (cli::option_value(argc, argv, i, "--token", v)) {
       BRISANCE_VERIFY(!v.empty(), "--token", "must not be empty");
       o.token = v;

@@ -72,12 +72,15 @@ TEST(ServiceApi, BadRequestsGetJson4xxAndLeaveTheStoreUnchanged) {
   unknown["scene"]["colour"] = "red";
   json out_of_range = small_job(1);
   out_of_range["run"]["t_end_us"] = -5;
+  json huge = small_job(1);
+  huge["scene"]["size_mm"] = {1000.0, 1000.0, 1000.0};  // ~1e12 particles of 0.1 mm
   for (const Bad& bad : std::vector<Bad>{
            {"malformed JSON", R"({"name": "x", )", ""},
            {"not an object", "[1, 2]", ""},
            {"wrong type", wrong_type.dump(), "/seed"},
            {"unknown field", unknown.dump(), "/scene/colour"},
            {"out of range", out_of_range.dump(), "/run/t_end_us"},
+           {"too many particles", huge.dump(), "/scene/particle_diameter_mm"},
        }) {
     auto res = c->Post("/v1/jobs", bad.body, "application/json");
     ASSERT_TRUE(res) << bad.what << ": " << httplib::to_string(res.error());
@@ -109,6 +112,7 @@ TEST(ServiceApi, BadRequestsGetJson4xxAndLeaveTheStoreUnchanged) {
            "/v1/results?limit=1%3B%20DROP%20TABLE%20jobs",
            "/v1/results?job_id%3D1%20OR%201=1",
            "/v1/jobs?state=queued%27--",
+           "/v1/results?scene=box'%20OR%201=1",  // raw '=' inside the value
        }) {
     int status = 0;
     json err = get_json(*c, std::string(query), &status);
@@ -326,6 +330,29 @@ TEST(ServiceApi, EveryRegisteredRouteIsDocumentedInOpenApi) {
     EXPECT_TRUE(documented.count(r.method + " " + r.path)) << r.method << " " << r.path
                                                            << " is not in schemas/openapi.yaml";
   EXPECT_EQ(documented.size(), srv.app().routes().size()) << "openapi.yaml documents routes the server lacks";
+}
+
+}  // namespace
+}  // namespace brisance::server
+
+namespace brisance::server {
+namespace {
+
+using namespace testing;
+
+TEST(ServiceApi, ASecondServiceOnTheSameDatabaseIsRefused) {
+  TempDir dir;
+  TestServer first(dir.file("s.db"), fake_engine(), [](ServeOptions& o) { o.workers = 0; });
+  ServeOptions o;
+  o.db_path = dir.file("s.db");
+  o.port = 0;
+  ServiceApp second(o, fake_engine());
+  try {
+    second.start();
+    FAIL() << "a second service started on the same database";
+  } catch (const StoreError& e) {
+    EXPECT_NE(std::string(e.what()).find("another brisance serve"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

@@ -99,7 +99,7 @@ TEST(ServiceCrash, KillNineWhileRunningThenRestartCompletesWithExactlyOneResult)
     ASSERT_GT(first.port(), 0) << "brisance serve did not start; see " << log1;
     httplib::Client c("127.0.0.1", first.port());
     c.set_read_timeout(30);
-    id = submit(c, engine_job("crash-test", 1.0, 10.0));
+    id = submit(c, engine_job("crash-test", 1.0, 30.0));
     ASSERT_GT(id, 0);
     // Kill once the run has reported progress, i.e. well inside the simulation.
     json seen;
@@ -149,7 +149,7 @@ TEST(ServiceCrash, SigtermRequeuesARunningJobWithoutSpendingAnAttempt) {
   ASSERT_GT(srv.port(), 0) << "brisance serve did not start; see " << log;
   httplib::Client c("127.0.0.1", srv.port());
   c.set_read_timeout(30);
-  std::int64_t id = submit(c, engine_job("term-test", 1.0, 10.0));
+  std::int64_t id = submit(c, engine_job("term-test", 1.0, 30.0));
   ASSERT_TRUE(eventually([&] {
     json st = get_json(c, "/v1/jobs/" + std::to_string(id));
     return st.is_object() && st["state"] == "running" && st["progress"].get<double>() > 0;
