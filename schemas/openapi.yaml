@@ -254,7 +254,7 @@ components:
       type: object
       required: [error, pointer, message]
       properties:
-        error: {type: string, description: 'machine-readable code, e.g. invalid_job, malformed_json, queue_full, not_found'}
+        error: {type: string, description: 'machine-readable code, e.g. invalid_job, malformed_json, too_many_particles, queue_full, not_found, payload_too_large'}
         pointer: {type: string, description: JSON pointer into the job (or the parameter/header name) that is wrong; empty when not about one field}
         message: {type: string, description: What is wrong, with the value and what is allowed}
     State:
