@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs every build, test and benchmark dependency from Debian 12's archive.
 # Used by README's set-up command and by .ci/run, so both see the same machine.
+# Usage: deploy/install-deps.sh [--with-slow]
 set -euo pipefail
 SUDO=""
 if [[ $(id -u) -ne 0 ]]; then SUDO="sudo"; fi
@@ -11,6 +12,11 @@ packages=(
   libvalijson-dev libgtest-dev libgmock-dev libbenchmark-dev libboost-math-dev
   sqlite3 curl librsvg2-bin
 )
+# --with-slow: also what the slow tests and the service benchmark use (headless Chromium for
+# the job-page screenshot, wrk for the HTTP load test). Not needed for the default suite.
+if [[ "${1:-}" == "--with-slow" ]]; then
+  packages+=(chromium wrk)
+fi
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
