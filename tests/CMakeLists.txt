@@ -27,6 +27,7 @@ brisance_test_dir(io DEPS brisance_engine)
 brisance_test_dir(verify DEPS brisance_engine)
 brisance_test_dir(loads DEPS brisance_engine)
 brisance_test_dir(cli DEPS brisance_engine)
+brisance_test_dir(api DEPS brisance_engine)
 brisance_test_dir(server DEPS brisance_server)
 # The CLI tests drive the real binary.
 foreach(t test_cli test_server)

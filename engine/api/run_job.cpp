@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "engine/analysis/fit_api.h"
+#include "engine/api/load_factory.h"
 #include "engine/api/state_hash.h"
 #include "engine/common/version.h"
 #include "engine/io/job_schema.h"
@@ -151,6 +152,7 @@ json run_job(const json& job_in, const RunControl& control) {
     settings.neighbor_skin_m = run["neighbor_skin_fraction"].get<double>() * summary.d_min_m;
     settings.compact_every_steps = run["compact_every_steps"].get<int>();
     Simulation sim(model, settings);
+    add_job_loads(job, model, sim);
 
     const auto rep_t0 = clock_type::now();
     RunLoopSettings loop;
