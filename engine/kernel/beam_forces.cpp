@@ -10,7 +10,8 @@ void BeamResults::resize(std::size_t n) {
   for (auto* v : {&fx, &fy, &fz, &tix, &tiy, &tiz, &tjx, &tjy, &tjz}) v->assign(n, 0.0);
 }
 
-BeamPassStats compute_beam_pass(Model& m, BeamResults& out, bool allow_fracture) {
+BeamPassStats compute_beam_pass(Model& m, BeamResults& out, bool allow_fracture,
+                                double contact_stiffness_N_m) {
   BeamStore& b = m.beams;
   const ParticleStore& p = m.particles;
   const std::size_t n = b.size();
@@ -19,12 +20,12 @@ BeamPassStats compute_beam_pass(Model& m, BeamResults& out, bool allow_fracture)
   const double kb = m.material.bending_factor;
   const std::size_t nb = (n + kBlock - 1) / kBlock;
   std::vector<std::uint64_t> broken(nb, 0);
-  std::vector<double> broken_energy(nb, 0.0);
+  std::vector<double> broken_energy(nb, 0.0), onset_energy(nb, 0.0);
   const double EA = m.section.E_Pa * m.section.area(), EI = m.section.E_Pa * m.section.I(),
                GIc = m.section.G_Pa * m.section.Ic();
   for_blocks(n, [&](std::size_t b0, std::size_t b1) {
     std::uint64_t nbroken = 0;
-    double ebroken = 0;
+    double ebroken = 0, eonset = 0;
     for (std::size_t k = b0; k < b1; ++k) {
       BeamLoads l{};
       if (b.intact[k]) {
@@ -36,6 +37,8 @@ BeamPassStats compute_beam_pass(Model& m, BeamResults& out, bool allow_fracture)
           b.intact[k] = 0;
           ++nbroken;
           ebroken += beam_energy_J(d, L0, stiff);
+          const double overlap = p.radius[b.i[k]] + p.radius[b.j[k]] - d.length;
+          if (overlap > 0) eonset += 0.5 * contact_stiffness_N_m * overlap * overlap;
         } else {
           l = beam_loads(d, L0, stiff);
         }
@@ -46,11 +49,13 @@ BeamPassStats compute_beam_pass(Model& m, BeamResults& out, bool allow_fracture)
     }
     broken[b0 / kBlock] = nbroken;
     broken_energy[b0 / kBlock] = ebroken;
+    onset_energy[b0 / kBlock] = eonset;
   });
   BeamPassStats s;
   for (std::size_t k = 0; k < nb; ++k) {
     s.newly_broken += broken[k];
     s.broken_energy_J += broken_energy[k];
+    s.contact_onset_J += onset_energy[k];
   }
   return s;
 }

@@ -101,11 +101,16 @@ struct BeamResults {
 struct BeamPassStats {
   std::uint64_t newly_broken = 0;
   double broken_energy_J = 0;  ///< elastic energy the newly broken beams held when they broke
+  /// Contact energy ½ k_n δ² that the newly broken pairs hold at once because they overlap:
+  /// the contact takes over where the beam left, so this energy enters the model at the break.
+  double contact_onset_J = 0;
 };
 
 /// Computes every intact beam's loads into `out`, and breaks (irreversibly) the beams whose
 /// fracture measure exceeds the material's threshold. Broken beams get zero loads.
-BeamPassStats compute_beam_pass(Model& m, BeamResults& out, bool allow_fracture);
+/// `contact_stiffness_N_m` (0 when contacts are off) prices the overlap of newly broken pairs.
+BeamPassStats compute_beam_pass(Model& m, BeamResults& out, bool allow_fracture,
+                                double contact_stiffness_N_m = 0);
 
 /// Elastic energy stored in the intact beams, J.
 double beam_elastic_energy(const Model& m);

@@ -39,6 +39,7 @@ class Contacts {
   double elastic_energy(const Model& m, const Adjacency& adj) const;
 
   std::size_t candidates() const { return members_.size(); }
+  const ContactParameters& parameters() const { return params_; }
   std::uint64_t rebuilds() const { return rebuilds_; }
 
  private:

@@ -11,6 +11,7 @@ nlohmann::json EnergyAccount::to_json() const {
           {"contact_dissipated_J", contact_dissipated_J},
           {"broken_beams_J", broken_beams_J},
           {"external_work_J", external_work_J},
+          {"contact_onset_J", contact_onset_J},
           {"total_J", total_J()},
           {"balance_error", balance_error}};
 }

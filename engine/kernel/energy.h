@@ -1,6 +1,6 @@
 #pragma once
 // The energy accounts of a run (DESIGN §3.5). The balance
-//   kinetic + elastic + contact + dissipated + broken − external work
+//   kinetic + elastic + contact + dissipated + broken − external work − contact onset
 // stays constant for a correct run; its drift relative to the energy scale is the error.
 #include <nlohmann/json.hpp>
 
@@ -15,6 +15,7 @@ struct EnergyAccount {
   double contact_dissipated_J = 0;   ///< contact dashpots and friction
   double broken_beams_J = 0;         ///< elastic energy held by beams when they broke
   double external_work_J = 0;
+  double contact_onset_J = 0;        ///< contact energy of pairs that overlapped when their beam broke
   double balance_error = 0;          ///< |total − total₀| / energy scale
 
   double mechanical_J() const {
@@ -22,7 +23,7 @@ struct EnergyAccount {
   }
   double total_J() const {
     return mechanical_J() + damping_dissipated_J + contact_dissipated_J + broken_beams_J -
-           external_work_J;
+           external_work_J - contact_onset_J;
   }
   nlohmann::json to_json() const;
 };

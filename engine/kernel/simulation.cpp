@@ -29,7 +29,10 @@ Simulation::Simulation(Model& model, const SimulationSettings& settings)
 void Simulation::add_load(std::unique_ptr<Load> load) { loads_.push_back(std::move(load)); }
 
 void Simulation::compute_forces() {
-  const BeamPassStats s = compute_beam_pass(model_, beam_results_, settings_.fracture && started_);
+  const BeamPassStats s =
+      compute_beam_pass(model_, beam_results_, settings_.fracture && started_,
+                        settings_.contacts ? contacts_.parameters().stiffness_N_m : 0.0);
+  contact_onset_J_ += s.contact_onset_J;
   broken_total_ += s.newly_broken;
   broken_since_compact_ += s.newly_broken;
   broken_energy_J_ += s.broken_energy_J;
@@ -145,11 +148,13 @@ EnergyAccount Simulation::energy() {
   e.damping_dissipated_J = damping_dissipated_J_;
   e.contact_dissipated_J = contact_dissipated_J_;
   e.broken_beams_J = broken_energy_J_;
+  e.contact_onset_J = contact_onset_J_;
   for (const auto& l : loads_) e.external_work_J += l->work_J();
   if (started_) {
     // The scale is what was put in (initial energy, external work), never the current
     // mechanical energy: a diverging run must not grow its own yardstick.
-    energy_scale_J_ = std::max(energy_scale_J_, std::abs(e.external_work_J));
+    energy_scale_J_ =
+        std::max(energy_scale_J_, std::abs(e.external_work_J) + e.contact_onset_J);
     const double scale = energy_scale_J_ > 0 ? energy_scale_J_ : 1.0;
     e.balance_error = std::abs(e.total_J() - initial_total_J_) / scale;
   }

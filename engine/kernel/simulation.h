@@ -66,6 +66,7 @@ class Simulation {
   double damping_dissipated_J_ = 0;
   double contact_dissipated_J_ = 0;
   double broken_energy_J_ = 0;
+  double contact_onset_J_ = 0;
   double last_contact_power_W_ = 0;
   double initial_total_J_ = 0;
   double energy_scale_J_ = 0;
