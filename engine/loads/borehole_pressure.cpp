@@ -5,22 +5,12 @@
 #include <sstream>
 
 #include "engine/common/error.h"
+#include "engine/loads/load_checks.h"
 
 namespace brisance {
 
-namespace {
-std::string num(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
-}
-void require(bool ok, const char* field, double value, const std::string& range) {
-  if (!ok)
-    throw InputError(
-        std::string("/load/") + field,
-        std::string("load.") + field + " = " + num(value) + " is out of range; allowed " + range);
-}
-}  // namespace
+using load_checks::num;
+using load_checks::require;
 
 BoreholePressure::BoreholePressure(const ParticleStore& p, const BoreholeSettings& s,
                                    PressureFn pressure_Pa, double P_peak_Pa)

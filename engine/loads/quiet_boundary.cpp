@@ -5,16 +5,13 @@
 #include <sstream>
 
 #include "engine/common/error.h"
+#include "engine/loads/load_checks.h"
 #include "engine/kernel/beam_forces.h"
 
 namespace brisance {
 
+using load_checks::num;
 namespace {
-std::string num(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
-}
 void check(const QuietImpedance& z) {
   if (!(z.bulk_density_kg_m3 > 0 && std::isfinite(z.bulk_density_kg_m3)))
     throw InputError(

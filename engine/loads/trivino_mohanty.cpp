@@ -4,22 +4,12 @@
 #include <sstream>
 
 #include "engine/common/error.h"
+#include "engine/loads/load_checks.h"
 
 namespace brisance {
 
-namespace {
-std::string num(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
-}
-void require(bool ok, const char* field, double value, const char* range) {
-  if (!ok)
-    throw InputError(
-        std::string("/load/") + field,
-        std::string("load.") + field + " = " + num(value) + " is out of range; allowed " + range);
-}
-}  // namespace
+using load_checks::num;
+using load_checks::require;
 
 TrivinoMohanty::TrivinoMohanty(const TrivinoMohantyParameters& p) : p_(p) {
   require(std::isfinite(p.P_peak_Pa) && p.P_peak_Pa >= 0, "P_peak_Pa", p.P_peak_Pa, ">= 0");
