@@ -10,28 +10,9 @@
 #include "engine/apps/cmd_verify.h"
 #include "engine/common/error.h"
 
-// cmd_fit and cmd_serve belong to other parts of the tree; use their headers once they exist.
-#if __has_include("engine/apps/cmd_fit.h")
 #include "engine/apps/cmd_fit.h"
-#else
-namespace brisance {
-int cmd_fit(int argc, char** argv);
-}
-#endif
-#if __has_include("engine/apps/cmd_serve.h")
 #include "engine/apps/cmd_serve.h"
-#else
-namespace brisance {
-int cmd_serve(int argc, char** argv);
-}
-#endif
-
-#ifndef BRISANCE_VERSION
-#define BRISANCE_VERSION "unknown"
-#endif
-#ifndef BRISANCE_GIT_COMMIT
-#define BRISANCE_GIT_COMMIT "unknown"
-#endif
+#include "engine/common/version.h"
 
 namespace brisance {
 namespace {
@@ -67,7 +48,7 @@ int dispatch(int argc, char** argv) {
     return 0;
   }
   if (command == "--version" || command == "version") {
-    std::printf("brisance %s (git %s)\n", BRISANCE_VERSION, BRISANCE_GIT_COMMIT);
+    std::printf("brisance %s (git %s)\n", version(), git_commit());
     return 0;
   }
   // Sub-commands see argv[0] = their own name.

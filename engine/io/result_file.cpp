@@ -2,13 +2,8 @@
 
 #include "engine/io/job_schema.h"
 #include "engine/io/json_file.h"
+#include "engine/common/version.h"
 
-#ifndef BRISANCE_VERSION
-#define BRISANCE_VERSION "unknown"
-#endif
-#ifndef BRISANCE_GIT_COMMIT
-#define BRISANCE_GIT_COMMIT "unknown"
-#endif
 
 namespace brisance {
 
@@ -19,8 +14,8 @@ std::filesystem::path write_result(const std::filesystem::path& dir, const nlohm
 }
 
 nlohmann::json make_provenance(const nlohmann::json& validated_job, int threads) {
-  return {{"version", BRISANCE_VERSION},
-          {"git_commit", BRISANCE_GIT_COMMIT},
+  return {{"version", version()},
+          {"git_commit", git_commit()},
           {"seed", validated_job.value("seed", 1)},
           {"threads", threads},
           {"job_hash", job_hash(validated_job)}};
