@@ -18,14 +18,10 @@ BeamPassStats compute_beam_pass(Model& m, BeamResults& out, bool allow_fracture,
   if (out.fx.size() != n) out.resize(n);
   const double eps_crit = m.material.strain_threshold;
   const double kb = m.material.bending_factor;
-  const std::size_t nb = (n + kBlock - 1) / kBlock;
-  std::vector<std::uint64_t> broken(nb, 0);
-  std::vector<double> broken_energy(nb, 0.0), onset_energy(nb, 0.0);
   const double EA = m.section.E_Pa * m.section.area(), EI = m.section.E_Pa * m.section.I(),
                GIc = m.section.G_Pa * m.section.Ic();
-  for_blocks(n, [&](std::size_t b0, std::size_t b1) {
-    std::uint64_t nbroken = 0;
-    double ebroken = 0, eonset = 0;
+  return blocked_reduce<BeamPassStats>(n, [&](std::size_t b0, std::size_t b1) {
+    BeamPassStats s;
     for (std::size_t k = b0; k < b1; ++k) {
       BeamLoads l{};
       if (b.intact[k]) {
@@ -35,10 +31,10 @@ BeamPassStats compute_beam_pass(Model& m, BeamResults& out, bool allow_fracture,
         const BeamStiffness stiff{f * EA, f * EI, f * GIc};
         if (allow_fracture && breaks(d, L0, kb, eps_crit)) {
           b.intact[k] = 0;
-          ++nbroken;
-          ebroken += beam_energy_J(d, L0, stiff);
+          ++s.newly_broken;
+          s.broken_energy_J += beam_energy_J(d, L0, stiff);
           const double overlap = p.radius[b.i[k]] + p.radius[b.j[k]] - d.length;
-          if (overlap > 0) eonset += 0.5 * contact_stiffness_N_m * overlap * overlap;
+          if (overlap > 0) s.contact_onset_J += 0.5 * contact_stiffness_N_m * overlap * overlap;
         } else {
           l = beam_loads(d, L0, stiff);
         }
@@ -47,17 +43,8 @@ BeamPassStats compute_beam_pass(Model& m, BeamResults& out, bool allow_fracture,
       out.tix[k] = l.torque_i.x; out.tiy[k] = l.torque_i.y; out.tiz[k] = l.torque_i.z;
       out.tjx[k] = l.torque_j.x; out.tjy[k] = l.torque_j.y; out.tjz[k] = l.torque_j.z;
     }
-    broken[b0 / kBlock] = nbroken;
-    broken_energy[b0 / kBlock] = ebroken;
-    onset_energy[b0 / kBlock] = eonset;
+    return s;
   });
-  BeamPassStats s;
-  for (std::size_t k = 0; k < nb; ++k) {
-    s.newly_broken += broken[k];
-    s.broken_energy_J += broken_energy[k];
-    s.contact_onset_J += onset_energy[k];
-  }
-  return s;
 }
 
 double beam_elastic_energy(const Model& m) {

@@ -104,6 +104,12 @@ struct BeamPassStats {
   /// Contact energy ½ k_n δ² that the newly broken pairs hold at once because they overlap:
   /// the contact takes over where the beam left, so this energy enters the model at the break.
   double contact_onset_J = 0;
+  BeamPassStats& operator+=(const BeamPassStats& o) {
+    newly_broken += o.newly_broken;
+    broken_energy_J += o.broken_energy_J;
+    contact_onset_J += o.contact_onset_J;
+    return *this;
+  }
 };
 
 /// Computes every intact beam's loads into `out`, and breaks (irreversibly) the beams whose

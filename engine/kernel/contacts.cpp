@@ -24,8 +24,9 @@ static std::size_t count_candidates(const ParticleStore& p) {
   return n;
 }
 
-bool Contacts::needs_rebuild(const ParticleStore& p) const {
-  if (count_candidates(p) != tagged_at_build_) return true;
+bool Contacts::needs_rebuild(const ParticleStore& p, bool beams_broke) const {
+  if (tagged_at_build_ == SIZE_MAX) return true;
+  if (beams_broke && count_candidates(p) != tagged_at_build_) return true;
   const double lim2 = 0.25 * skin_m_ * skin_m_;
   for (std::size_t m = 0; m < members_.size(); ++m) {
     const std::uint32_t i = members_[m];
@@ -131,16 +132,12 @@ PairLoad pair_load(const ParticleStore& p, const ContactParameters& c, std::uint
 }
 }  // namespace
 
-ContactStepStats Contacts::add_forces(Model& m, const Adjacency& adj) {
+ContactStepStats Contacts::add_forces(Model& m, const Adjacency& adj, bool beams_broke) {
   ParticleStore& p = m.particles;
-  if (needs_rebuild(p)) rebuild(p);
-  const std::size_t nm = members_.size();
-  const std::size_t nb = (nm + kBlock - 1) / kBlock;
-  std::vector<double> power(nb, 0.0);
-  std::vector<std::size_t> pairs(nb, 0);
-  for_blocks(nm, [&](std::size_t m0, std::size_t m1) {
-    double pw = 0;
-    std::size_t np = 0;
+  if (needs_rebuild(p, beams_broke)) rebuild(p);
+  ContactStepStats s = blocked_reduce<ContactStepStats>(members_.size(), [&](std::size_t m0,
+                                                                             std::size_t m1) {
+    ContactStepStats block;
     for (std::size_t mi = m0; mi < m1; ++mi) {
       const std::uint32_t i = members_[mi];
       Vec3 f, t;
@@ -150,20 +147,14 @@ ContactStepStats Contacts::add_forces(Model& m, const Adjacency& adj) {
         if (!l.touching || bonded(m, adj, i, j)) continue;
         f += l.force_i;
         t += l.torque_i;
-        pw += l.power_W;
-        ++np;
+        block.dissipated_power_W += l.power_W;
+        ++block.active_pairs;
       }
       p.fx[i] += f.x; p.fy[i] += f.y; p.fz[i] += f.z;
       p.tx[i] += t.x; p.ty[i] += t.y; p.tz[i] += t.z;
     }
-    power[m0 / kBlock] = pw;
-    pairs[m0 / kBlock] = np;
+    return block;
   });
-  ContactStepStats s;
-  for (std::size_t b = 0; b < nb; ++b) {
-    s.dissipated_power_W += power[b];
-    s.active_pairs += pairs[b];
-  }
   // Each pair was visited from both sides.
   s.dissipated_power_W *= 0.5;
   s.active_pairs /= 2;

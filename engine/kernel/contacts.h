@@ -24,6 +24,11 @@ struct ContactParameters {
 struct ContactStepStats {
   double dissipated_power_W = 0;  ///< dashpot + friction power at this step
   std::size_t active_pairs = 0;   ///< overlapping, unbonded pairs (each counted once)
+  ContactStepStats& operator+=(const ContactStepStats& o) {
+    dissipated_power_W += o.dissipated_power_W;
+    active_pairs += o.active_pairs;
+    return *this;
+  }
 };
 
 class Contacts {
@@ -32,8 +37,9 @@ class Contacts {
 
   /// Adds contact forces and torques to the particles' accumulators. Rebuilds the candidate
   /// list and Verlet neighbour list when the candidate set changed or a candidate moved more
-  /// than half the skin.
-  ContactStepStats add_forces(Model& m, const Adjacency& adj);
+  /// than half the skin. Candidates are only ever added when beams break, so the (serial) count
+  /// of tagged particles is redone only when `beams_broke` says this step broke some.
+  ContactStepStats add_forces(Model& m, const Adjacency& adj, bool beams_broke = true);
 
   /// Elastic energy in the current overlaps, J.
   double elastic_energy(const Model& m, const Adjacency& adj) const;
@@ -43,7 +49,7 @@ class Contacts {
   std::uint64_t rebuilds() const { return rebuilds_; }
 
  private:
-  bool needs_rebuild(const ParticleStore& p) const;
+  bool needs_rebuild(const ParticleStore& p, bool beams_broke) const;
   void rebuild(const ParticleStore& p);
   static bool bonded(const Model& m, const Adjacency& adj, std::uint32_t i, std::uint32_t j);
 

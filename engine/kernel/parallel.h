@@ -4,6 +4,7 @@
 // so every reduction gives bit-identical results for any number of threads.
 #include <algorithm>
 #include <cstddef>
+#include <utility>
 #include <vector>
 
 namespace brisance {
@@ -24,16 +25,23 @@ void for_blocks(std::size_t n, F&& f, std::size_t block = kBlock) {
   for (std::size_t b = 0; b < nb; ++b) f(b * block, std::min(n, (b + 1) * block));
 }
 
+/// Combines f(begin, end) over the blocks of [0, n) with `+=`, in block order. T is any value
+/// type with `+=` (a double, or a struct of counters and sums).
+template <class T, class F>
+T blocked_reduce(std::size_t n, F&& f, std::size_t block = kBlock) {
+  const std::size_t nb = (n + block - 1) / block;
+  std::vector<T> partial(nb, T{});
+  for_blocks(
+      n, [&](std::size_t b0, std::size_t b1) { partial[b0 / block] = f(b0, b1); }, block);
+  T s{};
+  for (const T& p : partial) s += p;
+  return s;
+}
+
 /// Sum of f(begin, end) over the blocks of [0, n), added in block order.
 template <class F>
 double blocked_sum(std::size_t n, F&& f, std::size_t block = kBlock) {
-  const std::size_t nb = (n + block - 1) / block;
-  std::vector<double> partial(nb, 0.0);
-  for_blocks(
-      n, [&](std::size_t b0, std::size_t b1) { partial[b0 / block] = f(b0, b1); }, block);
-  double s = 0;
-  for (double p : partial) s += p;
-  return s;
+  return blocked_reduce<double>(n, std::forward<F>(f), block);
 }
 
 }  // namespace brisance

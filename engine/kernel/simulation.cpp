@@ -38,7 +38,8 @@ void Simulation::compute_forces() {
   broken_energy_J_ += s.broken_energy_J;
   gather_beam_loads(model_, adj_, beam_results_);
   double power = 0;
-  if (settings_.contacts) power = contacts_.add_forces(model_, adj_).dissipated_power_W;
+  if (settings_.contacts)
+    power = contacts_.add_forces(model_, adj_, s.newly_broken > 0).dissipated_power_W;
   if (started_) contact_dissipated_J_ += 0.5 * (last_contact_power_W_ + power) * settings_.dt_s;
   last_contact_power_W_ = power;
   for (auto& l : loads_) l->apply(time_s_, model_.particles);
@@ -129,20 +130,29 @@ EnergyAccount Simulation::energy() {
   const ParticleStore& p = model_.particles;
   EnergyAccount e;
   const std::size_t n = p.size();
-  e.kinetic_translational_J = blocked_sum(n, [&](std::size_t b0, std::size_t b1) {
-    double s = 0;
-    for (std::size_t i = b0; i < b1; ++i)
+  // Translational and rotational kinetic energy in one pass over the velocities.
+  struct Kinetic {
+    double translational = 0, rotational = 0;
+    Kinetic& operator+=(const Kinetic& o) {
+      translational += o.translational;
+      rotational += o.rotational;
+      return *this;
+    }
+  };
+  const Kinetic k = blocked_reduce<Kinetic>(n, [&](std::size_t b0, std::size_t b1) {
+    Kinetic s;
+    for (std::size_t i = b0; i < b1; ++i) {
       if (p.inv_mass[i] > 0)
-        s += 0.5 * (p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i] + p.vz[i] * p.vz[i]) / p.inv_mass[i];
-    return s;
-  });
-  e.kinetic_rotational_J = blocked_sum(n, [&](std::size_t b0, std::size_t b1) {
-    double s = 0;
-    for (std::size_t i = b0; i < b1; ++i)
+        s.translational +=
+            0.5 * (p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i] + p.vz[i] * p.vz[i]) / p.inv_mass[i];
       if (p.inv_inertia[i] > 0)
-        s += 0.5 * (p.wx[i] * p.wx[i] + p.wy[i] * p.wy[i] + p.wz[i] * p.wz[i]) / p.inv_inertia[i];
+        s.rotational +=
+            0.5 * (p.wx[i] * p.wx[i] + p.wy[i] * p.wy[i] + p.wz[i] * p.wz[i]) / p.inv_inertia[i];
+    }
     return s;
   });
+  e.kinetic_translational_J = k.translational;
+  e.kinetic_rotational_J = k.rotational;
   e.beam_elastic_J = beam_elastic_energy(model_);
   e.contact_J = settings_.contacts ? contacts_.elastic_energy(model_, adj_) : 0.0;
   e.damping_dissipated_J = damping_dissipated_J_;
