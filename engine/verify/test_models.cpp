@@ -1,5 +1,6 @@
 #include "engine/verify/test_models.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "engine/scene/scene_builder.h"
@@ -16,6 +17,15 @@ void set_section(Model& m, double width_m) {
   m.section.E_Pa = m.material.E_Pa;
   m.section.G_Pa = m.material.G_Pa();
   m.section.width_m = width_m;
+}
+
+Bounds centre_bounds(const ParticleStore& p) {
+  Bounds b{{1e300, 1e300, 1e300}, {-1e300, -1e300, -1e300}};
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    b.lo = {std::min(b.lo.x, p.px[i]), std::min(b.lo.y, p.py[i]), std::min(b.lo.z, p.pz[i])};
+    b.hi = {std::max(b.hi.x, p.px[i]), std::max(b.hi.y, p.py[i]), std::max(b.hi.z, p.pz[i])};
+  }
+  return b;
 }
 
 Model two_particles(Vec3 e, double d_m, const Material& mat) {

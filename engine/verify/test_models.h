@@ -22,6 +22,12 @@ Model chain(std::size_t n, double d_m, const Material& mat);
 Model fcc_block(int cells_x, int cells_y, int cells_z, double d_m, const Material& mat,
                 std::uint64_t seed = 1);
 
+/// Axis-aligned bounds of the particle centres.
+struct Bounds {
+  Vec3 lo, hi;
+};
+Bounds centre_bounds(const ParticleStore& p);
+
 /// Finalizes section constants for a hand-built model (w = d_min, G from ν).
 void set_section(Model& m, double width_m);
 

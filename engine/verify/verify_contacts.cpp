@@ -60,20 +60,17 @@ VerificationResult fragments() {
   const double d = 1e-4;
   Model m = fcc_block(6, 6, 6, d, reference_material());
   const ParticleStore& p = m.particles;
-  double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    const double c[3] = {p.px[i], p.py[i], p.pz[i]};
-    for (int a = 0; a < 3; ++a) lo[a] = std::min(lo[a], c[a]), hi[a] = std::max(hi[a], c[a]);
-  }
+  const Bounds box = centre_bounds(p);
   // Two cutting planes placed between lattice layers (offset a quarter layer from the middle)
   // and a column of particles freed completely: 4 blocks plus single-particle fragments.
   const double a = d * std::sqrt(2.0);
-  const double cut_x = 0.5 * (lo[0] + hi[0]) + 0.25 * a, cut_y = 0.5 * (lo[1] + hi[1]) + 0.25 * a;
+  const double cut_x = 0.5 * (box.lo.x + box.hi.x) + 0.25 * a,
+               cut_y = 0.5 * (box.lo.y + box.hi.y) + 0.25 * a;
   auto piece = [&](std::size_t i) { return (p.px[i] > cut_x ? 1 : 0) + (p.py[i] > cut_y ? 2 : 0); };
   std::vector<bool> freed(p.size(), false);
   std::size_t n_freed = 0;
   for (std::size_t i = 0; i < p.size(); ++i)
-    if (p.px[i] < lo[0] + 0.1 * a && p.py[i] < lo[1] + 0.1 * a) freed[i] = true, ++n_freed;
+    if (p.px[i] < box.lo.x + 0.1 * a && p.py[i] < box.lo.y + 0.1 * a) freed[i] = true, ++n_freed;
   for (std::size_t k = 0; k < m.beams.size(); ++k) {
     const auto i = m.beams.i[k], j = m.beams.j[k];
     if (piece(i) != piece(j) || freed[i] || freed[j]) m.beams.intact[k] = 0;

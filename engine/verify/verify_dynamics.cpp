@@ -61,12 +61,8 @@ VerificationResult wave_speed() {
     k_dz2 += beam_stiffness(m.section, m.beams.rest_length[b], m.beams.stiffness_factor[b]).axial *
              dz * dz;
   }
-  double zmin = 1e300, zmax = -1e300;
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    mass += p.mass(i);
-    zmin = std::min(zmin, p.pz[i]);
-    zmax = std::max(zmax, p.pz[i]);
-  }
+  for (std::size_t i = 0; i < p.size(); ++i) mass += p.mass(i);
+  const double zmin = centre_bounds(p).lo.z;
   const double c_ref = std::sqrt(k_dz2 / mass);
   const double a = d * std::sqrt(2.0);
   const double tau = 30 * a / c_ref;  // pulse ≈ 30 cells long: dispersion below 0.2 %
@@ -160,11 +156,8 @@ VerificationResult energy_conservation() {
   Material mat = reference_material();
   Model m = fcc_block(4, 4, 4, d, mat);
   ParticleStore& p = m.particles;
-  double zmin = 1e300, zmax = -1e300;
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    zmin = std::min(zmin, p.pz[i]);
-    zmax = std::max(zmax, p.pz[i]);
-  }
+  const Bounds box = centre_bounds(p);
+  const double zmin = box.lo.z, zmax = box.hi.z;
   // The block's fundamental shear shape: elastic vibration, no fracture.
   for (std::size_t i = 0; i < p.size(); ++i)
     p.vx[i] = 0.01 * std::sin(M_PI * (p.pz[i] - zmin) / (zmax - zmin));
