@@ -5,3 +5,11 @@ foreach(src ${bench_srcs})
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE brisance_engine benchmark::benchmark)
 endforeach()
+
+# Driver of the speed-vs-accuracy charts (bench/speed_accuracy/run_all.sh); not a Google
+# Benchmark case, so it is not in the glob above.
+add_executable(sa_driver ${CMAKE_CURRENT_SOURCE_DIR}/speed_accuracy/sa_driver.cpp)
+target_link_libraries(sa_driver PRIVATE brisance_engine benchmark::benchmark)
+# brisance's side of bench/peers.sh (the peers' FCC punch problem).
+add_executable(peer_punch ${CMAKE_CURRENT_SOURCE_DIR}/drivers/peer_punch.cpp)
+target_link_libraries(peer_punch PRIVATE brisance_engine)

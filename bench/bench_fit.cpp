@@ -1,12 +1,14 @@
 // Fragment analysis speed: histogram and full analysis (regions, law fits with model selection,
 // Swebrec) of 10⁶ fragments sampled from Eq. 3.2 (α = 5/3, s_f = 10, s_i = 10³, s_b = 10⁵).
-// Items = fragments. Issue 4 asks for < 1 s per 10⁶ fragments on one core.
+// Items = fragments. Issue 4 asks for < 1 s per 10⁶ fragments on one core. Bytes per item:
+// the fragment's size and volume read once (the analysis's input arrays).
 #include <benchmark/benchmark.h>
 
 #include <cmath>
 #include <random>
 #include <vector>
 
+#include "bench/bench_support.h"
 #include "engine/analysis/fit_api.h"
 #include "engine/analysis/size_distribution.h"
 
@@ -47,6 +49,8 @@ void BM_Histogram(benchmark::State& state) {
     benchmark::DoNotOptimize(d.points.data());
   }
   state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(s.sizes.size()));
+  brisance::bench::report_throughput(state, static_cast<double>(s.sizes.size()),
+                                     brisance::bench::elem(s.sizes), 1, "fragments_per_s");
 }
 
 void BM_AnalyzeFragments(benchmark::State& state) {
@@ -57,6 +61,9 @@ void BM_AnalyzeFragments(benchmark::State& state) {
     benchmark::DoNotOptimize(j);
   }
   state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(s.sizes.size()));
+  brisance::bench::report_throughput(
+      state, static_cast<double>(s.sizes.size()),
+      brisance::bench::elem(s.sizes) + brisance::bench::elem(s.volume_m3), 1, "fragments_per_s");
   state.counters["fragments"] = static_cast<double>(s.sizes.size());
 }
 
@@ -64,4 +71,4 @@ void BM_AnalyzeFragments(benchmark::State& state) {
 
 BENCHMARK(BM_Histogram)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_AnalyzeFragments)->Unit(benchmark::kMillisecond);
-BENCHMARK_MAIN();
+int main(int argc, char** argv) { return brisance::bench::run_main(argc, argv); }

@@ -1,0 +1,92 @@
+// The kernel's passes alone: the beam pass (deformation, fracture test, loads of every intact
+// beam), the cell-list rebuild of the contact search, and fragment labelling (union-find over the
+// intact beams). Each reports particles/s (a "particle-step" is one pass over one particle),
+// the bytes one particle's share of the pass streams, and achieved / triad bandwidth.
+#include <benchmark/benchmark.h>
+#include <omp.h>
+
+#include <numeric>
+
+#include "bench/bench_support.h"
+#include "engine/analysis/fit_api.h"
+#include "engine/kernel/cell_list.h"
+
+namespace {
+
+using namespace brisance;
+
+void BM_BeamForces(benchmark::State& state) {
+  const int threads = static_cast<int>(state.range(1));
+  Model m = bench::intact_fcc(static_cast<int>(state.range(0)));
+  omp_set_num_threads(threads);
+  BeamResults out;
+  out.resize(m.beams.size());
+  for (auto _ : state) {
+    BeamPassStats s = compute_beam_pass(m, out, true);
+    benchmark::DoNotOptimize(s);
+    benchmark::DoNotOptimize(out.fx.data());
+  }
+  bench::report_throughput(state, static_cast<double>(m.particles.size()),
+                           bench::beam_pass_bytes_per_particle(m), threads);
+  state.counters["beams_per_s"] = benchmark::Counter(
+      static_cast<double>(m.beams.size()) * static_cast<double>(state.iterations()),
+      benchmark::Counter::kIsRate);
+}
+
+// Serial, as in the kernel: count → exclusive scan → fill over all particles (in the 30 %
+// broken lattice almost every particle is a candidate). Cell side 1.2 d = diameter + skin.
+void BM_CellListRebuild(benchmark::State& state) {
+  Model m = bench::broken_fcc(static_cast<int>(state.range(0)));
+  const ParticleStore& p = m.particles;
+  std::vector<std::uint32_t> members(p.size());
+  std::iota(members.begin(), members.end(), 0u);
+  const double cell_m = 1.2 * 2 * p.radius[0];
+  CellList cells;
+  for (auto _ : state) {
+    cells.build(p, members, cell_m);
+    benchmark::ClobberMemory();
+  }
+  // Per member: its position and id read, its cell and slot written; plus the cell offsets.
+  const double n = static_cast<double>(p.size());
+  const double bytes = 3 * bench::elem(p.px) + 3 * bench::elem(members) +
+                       static_cast<double>(cells.cell_count() + 1) * bench::elem(members) / n;
+  bench::report_throughput(state, n, bytes, 1, "particles_per_s");
+  state.counters["cells"] = static_cast<double>(cells.cell_count());
+}
+
+void BM_LabelFragments(benchmark::State& state) {
+  // With the broken beams kept in place, flagged broken, as the labelling sees them at the end.
+  Model m = bench::intact_fcc(static_cast<int>(state.range(0)));
+  if (state.range(1)) {
+    std::mt19937_64 rng(2026);
+    std::bernoulli_distribution broken(0.3);
+    for (auto& f : m.beams.intact) f = broken(rng) ? 0 : 1;
+  }
+  const BeamStore& b = m.beams;
+  const std::size_t n = m.particles.size();
+  std::size_t fragments = 0;
+  for (auto _ : state) {
+    analysis::FragmentLabels l =
+        analysis::label_fragments(n, b.i.data(), b.j.data(), b.intact.data(), b.size());
+    fragments = l.size.size();
+    benchmark::DoNotOptimize(l.fragment_of.data());
+  }
+  // Per beam: both ends and the intact flag read; per particle: its label written.
+  const double bytes = static_cast<double>(b.size()) / static_cast<double>(n) *
+                           (bench::elem(b.i) + bench::elem(b.j) + bench::elem(b.intact)) +
+                       sizeof(std::uint32_t);
+  bench::report_throughput(state, static_cast<double>(n), bytes, 1, "particles_per_s");
+  state.counters["fragments"] = static_cast<double>(fragments);
+}
+
+BENCHMARK(BM_BeamForces)
+    ->Args({29, 1})->Args({29, 2})->Args({63, 1})->Args({63, 2})
+    ->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(1.0);
+BENCHMARK(BM_CellListRebuild)->Arg(29)->Arg(63)->Unit(benchmark::kMillisecond)->UseRealTime();
+// Second argument: 0 intact (one fragment), 1 with 30 % of the beams broken.
+BENCHMARK(BM_LabelFragments)
+    ->Args({29, 0})->Args({29, 1})->Args({63, 1})->Unit(benchmark::kMillisecond)->UseRealTime();
+
+}  // namespace
+
+int main(int argc, char** argv) { return brisance::bench::run_main(argc, argv); }
