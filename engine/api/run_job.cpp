@@ -6,9 +6,11 @@
 #include <cmath>
 #include <cstring>
 #include <omp.h>
+#include <optional>
 #include <sstream>
 
 #include "engine/analysis/fit_api.h"
+#include "engine/api/bands.h"
 #include "engine/api/load_factory.h"
 #include "engine/api/state_hash.h"
 #include "engine/common/version.h"
@@ -124,6 +126,7 @@ json run_job(const json& job_in, const RunControl& control) {
   std::vector<ReplicaOutcome> outcomes;
   std::uint64_t total_particle_steps = 0;
   auto last_progress = clock_type::now();
+  std::optional<BandAccumulator> bands = bands_for_job(job);  // refuses bad radii before any run
 
   for (int rep = 0; rep < replicas; ++rep) {
     ReplicaOutcome o;
@@ -131,6 +134,9 @@ json run_job(const json& job_in, const RunControl& control) {
     Model model = build_scene(job["scene"], material, seed + rep, &summary);
     o.scene_summary = summary.to_json();
     o.particles = model.particles.size();
+    // Band membership is where a particle started: taken before the run moves it.
+    const std::vector<double> distance0_m =
+        bands ? axial_distances_m(model.particles) : std::vector<double>{};
     const json& load = job["load"];
     if (load["kind"] == "expansion")
       set_expansion_velocity(model.particles, load["strain_rate_per_s"].get<double>());
@@ -200,6 +206,7 @@ json run_job(const json& job_in, const RunControl& control) {
       const double r = model.particles.radius[i];
       vol[labels.fragment_of[i]] += 4.0 / 3.0 * M_PI * r * r * r;
     }
+    if (bands) add_packing(*bands, distance0_m, model.particles, labels);
     sizes.insert(sizes.end(), labels.size.begin(), labels.size.end());
     volumes.insert(volumes.end(), vol.begin(), vol.end());
     outcomes.push_back(std::move(o));
@@ -240,6 +247,7 @@ json run_job(const json& job_in, const RunControl& control) {
 
   json analyzed = analysis::analyze_fragments(sizes, volumes, fit_options_from(job["analysis"]));
   for (auto it = analyzed.begin(); it != analyzed.end(); ++it) result[it.key()] = it.value();
+  if (bands) result["bands"] = bands->to_json();
 
   const RunOutcome& last = outcomes.back().run;
   if (last.status == RunStatus::cancelled) {
