@@ -9,8 +9,8 @@ set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 root=$(cd "$here/../.." && pwd)
 build=${1:-$root/build}
-cli=$build/brisance
-[[ -x $cli ]] || { echo "needs $cli: cmake --build $build --target brisance" >&2; exit 2; }
+cli=${BRISANCE:-$build/engine/brisance}
+[[ -x $cli ]] || { echo "needs $cli: cmake --build $build --target brisance (or set BRISANCE)" >&2; exit 2; }
 export OMP_WAIT_POLICY=${OMP_WAIT_POLICY:-passive}
 DIAMETERS_MM=${DIAMETERS_MM:-"0.2 0.15 0.1 0.08"}
 REPLICAS=${REPLICAS:-1}

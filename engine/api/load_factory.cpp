@@ -5,12 +5,14 @@
 #include <memory>
 #include <string>
 
+#include "engine/api/crack_faces.h"
 #include "engine/common/error.h"
 #include "engine/loads/borehole_pressure.h"
 #include "engine/loads/grinding.h"
 #include "engine/loads/inflation.h"
 #include "engine/loads/quiet_boundary.h"
 #include "engine/loads/trivino_mohanty.h"
+#include "engine/scene/scene_spec.h"
 
 namespace brisance {
 
@@ -32,6 +34,11 @@ const std::map<std::string, std::string>& job_pointer_of() {
       {"/load/rate_m_per_s3", "/load/inflation_rate_N_per_kg_s"},
       {"/load/axial_rate_m_per_s3", "/load/axial_rate_N_per_kg_s"},
       {"/load/tangential_rate_m_per_s3", "/load/tangential_rate_N_per_kg_s"},
+      {"/load/P_app_Pa", "/load/P_app_MPa"},
+      {"/load/duration_s", "/load/duration_us"},
+      {"/load/fc_duration_s", "/load/returning_compressive"},
+      {"/load/rc_duration_s", "/load/returning_tensile"},
+      {"/load/crack", "/scene/crack"},
   };
   return m;
 }
@@ -82,6 +89,23 @@ std::unique_ptr<Load> borehole(const json& load, const json& scene, const Model&
   return std::make_unique<BoreholePressure>(model.particles, s, std::move(history), P_peak_Pa);
 }
 
+std::unique_ptr<Load> crack_pressure(const json& load, const json& scene, const Model& model) {
+  if (scene["kind"] != "crack_cube")
+    throw InputError("/load/kind", "load.kind = \"crack_pressure\" loads the flanks of a pre-cut "
+                                   "crack and needs scene.kind = \"crack_cube\"; got scene.kind = " +
+                                       scene["kind"].dump());
+  const SceneSpec spec = parse_scene(scene);
+  CrackPressureSettings s;
+  s.P_app_Pa = load["P_app_MPa"].get<double>() * kMPa;
+  s.duration_s = load["duration_us"].get<double>() * kUs;
+  s.p0 = load["p0"].get<double>();
+  s.returning_compressive = load["returning_compressive"].get<bool>();
+  s.returning_tensile = load["returning_tensile"].get<bool>();
+  // Half a diameter picks the outermost layer of a face, also on a random packing's rough one.
+  return std::make_unique<CrackPressure>(
+      s, crack_cube_faces(model.particles, *spec.crack, 0.5 * spec.d_max_m()));
+}
+
 std::unique_ptr<Load> quiet_mantle(const json& scene, const Model& model) {
   const double R = 0.5 * scene["diameter_mm"].get<double>() * kMm;
   const double Rh = 0.5 * scene["hole_diameter_mm"].get<double>() * kMm;
@@ -115,6 +139,8 @@ void add_job_loads(const json& job, Model& model, Simulation& sim) {
     s.tangential_rate_m_per_s3 = load["tangential_rate_N_per_kg_s"].get<double>();
     sim.add_load(with_job_pointers(
         [&]() -> std::unique_ptr<Load> { return std::make_unique<Grinding>(model.particles, s); }));
+  } else if (kind == "crack_pressure") {
+    sim.add_load(with_job_pointers([&] { return crack_pressure(load, scene, model); }));
   }
   if (scene["quiet_mantle"].get<bool>())
     sim.add_load(with_job_pointers([&] { return quiet_mantle(scene, model); }));

@@ -7,6 +7,7 @@
 
 #include "engine/common/error.h"
 #include "engine/scene/bonds.h"
+#include "engine/scene/crack_cut.h"
 #include "engine/scene/deposition_packing.h"
 #include "engine/scene/fcc_packing.h"
 #include "engine/scene/morton.h"
@@ -153,6 +154,8 @@ Model build_scene(const nlohmann::json& scene, const Material& material, std::ui
   spheres = {};
   add_bonds(model.particles, spec.bond_tolerance, model.beams);
   morton_sort(model);
+  // Cut before the weak beams are drawn, so weak_fraction is a fraction of the beams that stay.
+  if (spec.crack) cut_crack(model, *spec.crack);
   const std::size_t weak =
       choose_weak_beams(model.beams, material.weak_fraction, material.weak_stiffness_factor, seed);
   const std::size_t tagged = tag_free_surface(model, spec.domain, spec.d_max_m());

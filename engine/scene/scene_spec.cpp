@@ -69,13 +69,17 @@ SceneSpec parse_scene(const nlohmann::json& scene) {
   if (!scene.is_object()) throw InputError("/scene", "scene must be an object");
   SceneSpec s;
   const std::string kind = text(scene, "kind");
-  if (kind == "box") {
+  if (kind == "box" || kind == "crack_cube") {
     s.domain.kind = ShapeKind::box;
-    const auto& size = field(scene, "size_mm");
+    // The one place a single edge (DESIGN §7: "size_mm": 3.0, a cube) becomes [x, y, z].
+    const auto& given = field(scene, "size_mm");
+    if (given.is_number()) check_range("size_mm", given.get<double>(), 0.0, 1e4, true, " mm");
+    const nlohmann::json size = given.is_number() ? nlohmann::json{given, given, given} : given;
     if (!size.is_array() || size.size() != 3 ||
         !std::all_of(size.begin(), size.end(), [](const auto& v) { return v.is_number(); }))
       throw InputError(pointer("size_mm"),
-                       "scene.size_mm must be an array of 3 numbers [x, y, z] in mm");
+                       "scene.size_mm must be a number (cube edge) or an array of 3 numbers "
+                       "[x, y, z] in mm");
     double e[3];
     for (int k = 0; k < 3; ++k) {
       e[k] = size[k].get<double>();
@@ -83,6 +87,18 @@ SceneSpec parse_scene(const nlohmann::json& scene) {
       check_range(key, e[k], 0.0, 1e4, true, " mm");
     }
     s.domain.size_m = {e[0] * kMm, e[1] * kMm, e[2] * kMm};
+    if (kind == "crack_cube") {
+      const auto& crack = field(scene, "crack");
+      if (!crack.is_object()) throw InputError(pointer("crack"), "scene.crack must be an object");
+      const auto crack_number = [&](const std::string& key) {
+        const auto it = crack.find(key);
+        if (it == crack.end() || !it->is_number())
+          throw InputError(pointer("crack/" + key), "scene.crack." + key + " must be a number");
+        return it->get<double>();
+      };
+      s.crack = crack_geometry(s.domain, crack_number("depth_fraction"),
+                               crack_number("width_mm") * kMm);
+    }
   } else if (kind == "cylinder") {
     s.domain.kind = ShapeKind::cylinder;
     const double diameter = number(scene, "diameter_mm");

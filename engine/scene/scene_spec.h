@@ -1,8 +1,10 @@
 #pragma once
 // The job's "scene" object, checked and converted to SI once, so packings never see mm.
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 
+#include "engine/scene/crack_cut.h"
 #include "engine/scene/domain.h"
 
 namespace brisance {
@@ -17,6 +19,7 @@ struct SceneSpec {
   PackingKind packing = PackingKind::fcc;
   double bond_tolerance = 0.25;
   double beam_width_factor = 1.0;
+  std::optional<CrackGeometry> crack;  ///< kind "crack_cube": the box's pre-cut edge crack
 
   bool bidisperse() const { return diameter_2_m > 0 && diameter_2_m != diameter_m; }
   double d_min_m() const;

@@ -159,9 +159,32 @@ TEST(JobSchema, WrongTypeNamesExpectedType) {
 }
 
 TEST(JobSchema, ScalarWhereArrayExpected) {
-  const InputError e = rejected({{"scene", {{"size_mm", 3.0}}}});
+  const InputError e = rejected({{"analysis", {{"fine_mm", 3.0}}}});
+  EXPECT_EQ(e.pointer(), "/analysis/fine_mm");
+  EXPECT_NE(message(e).find("an array of 2 numbers"), std::string::npos) << message(e);
+}
+
+// DESIGN §7 writes a cube's edge as one number ("size_mm": 3.0); parse_scene makes it [x, y, z].
+TEST(JobSchema, SizeIsOneEdgeOrThree) {
+  EXPECT_EQ(validate_job({{"scene", {{"size_mm", 3.0}}}})["scene"]["size_mm"], 3.0);
+  EXPECT_EQ(rejected({{"scene", {{"size_mm", -3.0}}}}).pointer(), "/scene/size_mm");
+  const InputError e = rejected({{"scene", {{"size_mm", "3"}}}});
   EXPECT_EQ(e.pointer(), "/scene/size_mm");
-  EXPECT_NE(message(e).find("an array of 3 numbers"), std::string::npos) << message(e);
+  EXPECT_NE(message(e).find("a number or an array"), std::string::npos) << message(e);
+}
+
+TEST(JobSchema, CrackFieldsHaveDefaultsAndRanges) {
+  const json filled = validate_job({{"scene", {{"kind", "crack_cube"}}}});
+  EXPECT_EQ(filled["scene"]["crack"]["depth_fraction"], 0.5);
+  EXPECT_EQ(filled["scene"]["crack"]["width_mm"], 1.0);
+  EXPECT_EQ(filled["load"]["P_app_MPa"], 5.0);
+  EXPECT_EQ(filled["load"]["duration_us"], 8.0);
+  EXPECT_EQ(filled["load"]["p0"], 0.0);
+  EXPECT_EQ(filled["load"]["returning_compressive"], false);
+  EXPECT_EQ(filled["load"]["returning_tensile"], false);
+  EXPECT_EQ(rejected({{"scene", {{"crack", {{"depth_fraction", 1.2}}}}}}).pointer(),
+            "/scene/crack/depth_fraction");
+  EXPECT_EQ(rejected({{"load", {{"p0", 1.5}}}}).pointer(), "/load/p0");
 }
 
 TEST(JobSchema, IntegerFieldRejectsFraction) {
