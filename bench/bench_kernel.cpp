@@ -19,15 +19,17 @@ void BM_BeamForces(benchmark::State& state) {
   const int threads = static_cast<int>(state.range(1));
   Model m = bench::intact_fcc(static_cast<int>(state.range(0)));
   omp_set_num_threads(threads);
-  BeamResults out;
-  out.resize(m.beams.size());
+  Adjacency adj;
+  adj.build(m.particles.size(), m.beams);
+  BeamResults scratch;  // used only by a kernel that stores per-beam results
   for (auto _ : state) {
-    BeamPassStats s = compute_beam_pass(m, out, true);
+    BeamPassStats s = bench::run_beam_pass(m, adj, scratch);
     benchmark::DoNotOptimize(s);
-    benchmark::DoNotOptimize(out.fx.data());
+    benchmark::ClobberMemory();
   }
   bench::report_throughput(state, static_cast<double>(m.particles.size()),
-                           bench::beam_pass_bytes_per_particle(m), threads);
+                           bench::beam_pass_bytes_per_particle(m, adj), threads);
+  state.counters["fused_pass"] = bench::FusedBeamPass<Adjacency> ? 1 : 0;
   state.counters["beams_per_s"] = benchmark::Counter(
       static_cast<double>(m.beams.size()) * static_cast<double>(state.iterations()),
       benchmark::Counter::kIsRate);

@@ -25,6 +25,7 @@ void run_steps(benchmark::State& state, Model m, int threads) {
       static_cast<double>(m.beams.count_intact()) / static_cast<double>(m.particles.size());
   state.counters["contact_candidates"] = static_cast<double>(sim.contacts().candidates());
   state.counters["broken_in_run"] = static_cast<double>(sim.broken_beams() - broken0);
+  state.counters["contact_rebuilds"] = static_cast<double>(sim.contacts().rebuilds());
 }
 
 void BM_StepIntactFcc(benchmark::State& state) {

@@ -78,34 +78,70 @@ constexpr std::size_t elem(const V&) {
   return sizeof(typename V::value_type);
 }
 
-/// Bytes of the particle → beam adjacency, per particle (offsets, beam ids, end flags).
-inline double adjacency_bytes_per_particle(const Adjacency& a, std::size_t n) {
-  const double bytes = static_cast<double>(a.offset.size() * elem(a.offset) +
-                                           a.beam.size() * elem(a.beam) +
-                                           a.is_i_end.size() * elem(a.is_i_end));
-  return bytes / static_cast<double>(n);
+// The kernel's layout is being reworked (helper "kernel", engine/kernel): the beam pass either
+// writes one result per beam that a gather then sums per particle (compute_beam_pass +
+// BeamResults + a CSR adjacency), or sums per particle in the pass itself (beam_pass over the
+// adjacency's owner blocks, no per-beam buffer). The counts below detect which one is compiled
+// and count what that kernel streams, from the layout's own accessors.
+
+/// True when the kernel has the fused pass beam_pass(model, adjacency, fracture, k_n).
+template <class A>
+concept FusedBeamPass = requires(Model& m, const A& a) { beam_pass(m, a, true, 0.0); };
+
+/// Bytes of the particle → beam adjacency, per particle.
+template <class A>
+double adjacency_bytes_per_particle(const A& a, std::size_t n) {
+  if constexpr (requires { a.bytes(); }) {
+    return static_cast<double>(a.bytes()) / static_cast<double>(n);
+  } else {  // CSR: offsets, beam ids, end flags
+    return static_cast<double>(a.offset.size() * elem(a.offset) + a.beam.size() * elem(a.beam) +
+                               a.is_i_end.size() * elem(a.is_i_end)) /
+           static_cast<double>(n);
+  }
+}
+
+/// Per-beam result bytes the step writes and reads back (0 for the fused pass).
+template <class A>
+constexpr std::size_t step_beam_result_bytes() {
+  return FusedBeamPass<A> ? 0 : BeamResults::bytes_per_beam();
 }
 
 /// Bytes a full step streams per particle if every array it touches is read or written once:
-/// the particle arrays, the particle's share of beams with their per-step results, and the
-/// adjacency the gather walks. Contact lists (only on the free surface) are not counted.
-inline double step_bytes_per_particle(const Model& m, const Adjacency& adj) {
+/// the particle arrays, the particle's share of beams (with their per-beam results when the
+/// kernel stores them), and the adjacency. Contact lists (free surface only) are not counted.
+template <class A>
+double step_bytes_per_particle(const Model& m, const A& adj) {
   const double n = static_cast<double>(m.particles.size());
   const double beams = static_cast<double>(m.beams.size());
   return ParticleStore::bytes_per_particle() +
-         beams / n * (BeamStore::bytes_per_beam() + BeamResults::bytes_per_beam()) +
+         beams / n * static_cast<double>(BeamStore::bytes_per_beam() + step_beam_result_bytes<A>()) +
          adjacency_bytes_per_particle(adj, m.particles.size());
 }
 
-/// Bytes the beam pass alone streams per particle: the beams and their results, plus each
-/// particle's position and orientation read once (px..pz, qw..qz: the beams' ends reuse them
-/// from cache thanks to the Morton order).
-inline double beam_pass_bytes_per_particle(const Model& m) {
+/// Bytes the beam pass alone streams per particle: the beams (and their results when stored),
+/// the adjacency, each particle's position and orientation read once (the beams' ends reuse
+/// them from cache thanks to the Morton order) and, for the fused pass, its force and torque
+/// written.
+template <class A>
+double beam_pass_bytes_per_particle(const Model& m, const A& adj) {
   const double n = static_cast<double>(m.particles.size());
   const double beams = static_cast<double>(m.beams.size());
   const ParticleStore& p = m.particles;
-  return beams / n * (BeamStore::bytes_per_beam() + BeamResults::bytes_per_beam()) +
-         3 * elem(p.px) + 4 * elem(p.qw);
+  const double sums = FusedBeamPass<A> ? 3 * elem(p.fx) + 3 * elem(p.tx) : 0.0;
+  return beams / n * static_cast<double>(BeamStore::bytes_per_beam() + step_beam_result_bytes<A>()) +
+         (FusedBeamPass<A> ? adjacency_bytes_per_particle(adj, m.particles.size()) : 0.0) +
+         3 * elem(p.px) + 4 * elem(p.qw) + sums;
+}
+
+/// One beam pass with fracture on, through whichever pass the kernel has.
+template <class A>
+BeamPassStats run_beam_pass(Model& m, const A& adj, BeamResults& scratch) {
+  if constexpr (FusedBeamPass<A>) {
+    return beam_pass(m, adj, true, 0.0);
+  } else {
+    if (scratch.fx.size() != m.beams.size()) scratch.resize(m.beams.size());
+    return compute_beam_pass(m, scratch, true);
+  }
 }
 
 /// FCC block of `cells`³ cubic cells (4 particles each: 29 → 1e5, 63 → 1e6), d = 0.1 mm,

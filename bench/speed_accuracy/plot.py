@@ -66,36 +66,42 @@ def plot_crack(rows, folder):
 def plot_dt(rows, folder):
     ok = [r for r in rows if r["status"] == "completed"]
     bad = [r for r in rows if r["status"] != "completed"]
+    # A failed run stops early; it is drawn at the wall time the whole run would have taken
+    # (simulated time of the completed runs / its dt × its measured time per step).
+    t_sim = num(ok[0], "steps") * num(ok[0], "dt_s") if ok else math.nan
+    for r in bad:
+        per_step = num(r, "wall_s") / max(num(r, "steps"), 1)
+        r["wall_full_s"] = t_sim / num(r, "dt_s") * per_step
+    fail_label = "failed (" + ", ".join(f"{r['dt_safety']}: {r['status']}" for r in bad) + ")"
     fig, ax = plt.subplots(1, 3, figsize=(13, 3.8))
-    panels = [("max_balance_error", "max energy-balance error"),
+    panels = [("max_balance_error_after_pulse", "energy-balance error (after the pulse)"),
               ("wave_speed_error", "|c / c_ref − 1| (P-wave speed)")]
-    for a, (key, label) in zip(ax[:2], panels):
+    for a, (key, label), where in zip(ax[:2], panels, ("lower left", "center right")):
         x = [num(r, "wall_s") for r in ok]
         y = [max(num(r, key), 1e-12) for r in ok]
-        a.plot(x, y, "o-", label="completed")
+        a.plot(x, y, "o-", label="completed (label: dt_safety)")
         for r, xi, yi in zip(ok, x, y):
             a.annotate(r["dt_safety"], (xi, yi), textcoords="offset points", xytext=(3, 3),
                        fontsize=7)
         if bad:
-            top = max(y) * 3 if y else 1
-            xb = [num(r, "wall_s") for r in bad]
-            a.plot(xb, [top] * len(xb), "rx", ms=8,
-                   label="failed: " + ", ".join(f"{r['dt_safety']} ({r['status']})" for r in bad))
-        a.set(xscale="log", yscale="log", xlabel="wall time [s]", ylabel=label)
+            top = max(y) * 2 if y else 1
+            a.plot([r["wall_full_s"] for r in bad], [top] * len(bad), "rx", ms=8, label=fail_label)
+        a.set(xscale="log", yscale="log", xlabel="wall time of the run [s]", ylabel=label)
         a.grid(True, which="both", alpha=0.3)
-        a.legend(fontsize=7, loc="best")
+        a.legend(fontsize=7, loc=where)
     ax[0].set_title("(b) time-step sweep: energy balance vs cost")
     ax[1].set_title("(b) time-step sweep: wave speed vs cost")
-    s = [num(r, "dt_safety") for r in rows]
-    ax[2].plot(s, [num(r, "wall_s") for r in rows], "o-", color="C2")
+    s = [num(r, "dt_safety") for r in ok]
+    ax[2].plot(s, [max(num(r, panels[0][0]), 1e-12) for r in ok], "o-", label="energy-balance error")
+    ax[2].plot(s, [max(num(r, panels[1][0]), 1e-12) for r in ok], "s-", label="wave-speed error")
+    ax[2].axvspan(1.0, max(num(r, "dt_safety") for r in rows) + 0.05, color="r", alpha=0.1)
     ax[2].axvline(1.0, color="r", ls="--", lw=1)
-    ax[2].text(1.01, 0.95, "dt_crit\n(unsafe above)", transform=ax[2].get_xaxis_transform(),
-               va="top", fontsize=7, color="r")
-    for r in bad:
-        ax[2].plot(num(r, "dt_safety"), num(r, "wall_s"), "rx", ms=8)
-    ax[2].set(yscale="log", xlabel="dt_safety = dt / dt_crit", ylabel="wall time [s]",
-              title="(b) cost vs dt_safety (× = failed)")
+    ax[2].text(1.01, 0.5, "dt > dt_crit:\nneeds \"unsafe\";\ndiverges", color="r", fontsize=7,
+               transform=ax[2].get_xaxis_transform())
+    ax[2].set(yscale="log", xlabel="dt_safety = dt / dt_crit", ylabel="error",
+              title="(b) errors vs dt_safety")
     ax[2].grid(True, which="both", alpha=0.3)
+    ax[2].legend(fontsize=7, loc="upper left")
     save(fig, folder, "dt_sweep")
 
 

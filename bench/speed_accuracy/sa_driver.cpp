@@ -36,7 +36,7 @@ double load1() {
 // long on the z = min face; the speed is the distance between two stations over the difference
 // of the pulse-centroid arrival times. The analytic reference is c² = Σ k_b Δz_b² / Σ m.
 struct WaveRow {
-  double dt_safety, dt_s, dt_crit_s, wall_s, max_balance_error, c, c_ref;
+  double dt_safety, dt_s, dt_crit_s, wall_s, max_balance_error, final_balance_error, c, c_ref;
   std::size_t particles;
   std::uint64_t steps;
   std::string status;
@@ -61,7 +61,8 @@ WaveRow wave_run(double dt_safety, double dt_crit_s) {
   for (std::uint32_t i = 0; i < p.size(); ++i)
     if (p.pz[i] < zmin + 0.25 * a) face.push_back(i);
   const double F0 = 1e-3;
-  WaveRow row{dt_safety, dt_safety * dt_crit_s, dt_crit_s, 0, 0, NAN, c_ref, p.size(), 0, "completed"};
+  WaveRow row{dt_safety, dt_safety * dt_crit_s, dt_crit_s, 0, 0, NAN, NAN, c_ref, p.size(), 0,
+              "completed"};
   Simulation sim(m, {.dt_s = row.dt_s, .fracture = false, .contacts = false});
   sim.add_load(std::make_unique<PointForces>(face, [&](double t, std::size_t) {
     const double s = t < tau ? std::sin(M_PI * t / tau) : 0.0;
@@ -87,15 +88,18 @@ WaveRow wave_run(double dt_safety, double dt_crit_s) {
       sum_tv[s] += sim.time_s() * v;
       sum_v[s] += v;
     }
-    // The balance is checked every 10 steps, as a run would (run_loop checks every 50).
+    // The balance is checked every 10 steps, as a run would (run_loop checks every 50). Its
+    // scale is the work put in so far, tiny while the pulse starts, so the error that is
+    // charted is taken once the pulse has ended and all of its work is in.
     if (sim.steps() % 10 == 0) {
       if (!sim.state_finite()) {
         row.status = "non_finite";
         break;
       }
       const double err = sim.energy().balance_error;
-      row.max_balance_error = std::max(row.max_balance_error, err);
+      if (sim.time_s() >= tau) row.max_balance_error = std::max(row.max_balance_error, err);
       if (!(err <= 1.0)) {  // the run loop's default limit is 0.1; 1 = energy doubled: diverged
+        row.max_balance_error = err;
         row.status = "diverged";
         break;
       }
@@ -104,7 +108,8 @@ WaveRow wave_run(double dt_safety, double dt_crit_s) {
   row.wall_s = std::chrono::duration<double>(Clock::now() - t0).count();
   row.steps = sim.steps();
   if (row.status == "completed") {
-    row.max_balance_error = std::max(row.max_balance_error, sim.energy().balance_error);
+    row.final_balance_error = sim.energy().balance_error;
+    row.max_balance_error = std::max(row.max_balance_error, row.final_balance_error);
     const double t1 = sum_tv[0] / sum_v[0], t2 = sum_tv[1] / sum_v[1];
     row.c = (zs[1] - zs[0]) / (t2 - t1);
   }
@@ -121,16 +126,16 @@ int dt_sweep(const std::string& out, std::vector<double> safeties) {
   const double dt_crit = stable_timestep(m, adj, 0.0).dt_crit_s;  // as the verification case
   std::ofstream f(out);
   f << "dt_safety,unsafe,dt_s,dt_crit_s,particles,steps,wall_s,particle_steps_per_s,status,"
-       "max_balance_error,wave_speed_m_s,wave_speed_ref_m_s,wave_speed_error,load1\n";
+       "max_balance_error_after_pulse,final_balance_error,wave_speed_m_s,wave_speed_ref_m_s,wave_speed_error,load1\n";
   for (double s : safeties) {
     const WaveRow r = wave_run(s, dt_crit);
     const double err = std::isfinite(r.c) ? std::abs(r.c / r.c_ref - 1) : NAN;
     char line[512];
-    std::snprintf(line, sizeof line, "%g,%s,%.6e,%.6e,%zu,%llu,%.4f,%.4e,%s,%.4e,%s,%.6g,%s,%.2f\n",
+    std::snprintf(line, sizeof line, "%g,%s,%.6e,%.6e,%zu,%llu,%.4f,%.4e,%s,%.4e,%.4e,%s,%.6g,%s,%.2f\n",
                   s, s > 1 ? "true" : "false", r.dt_s, r.dt_crit_s, r.particles,
                   static_cast<unsigned long long>(r.steps), r.wall_s,
                   r.particles * static_cast<double>(r.steps) / r.wall_s, r.status.c_str(),
-                  r.max_balance_error, std::isfinite(r.c) ? std::to_string(r.c).c_str() : "",
+                  r.max_balance_error, r.final_balance_error, std::isfinite(r.c) ? std::to_string(r.c).c_str() : "",
                   r.c_ref, std::isfinite(err) ? std::to_string(err).c_str() : "", load1());
     f << line << std::flush;
     std::cout << line << std::flush;
