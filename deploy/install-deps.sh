@@ -10,7 +10,7 @@ packages=(
   build-essential cmake pkg-config git
   libeigen3-dev libtbb-dev nlohmann-json3-dev libcpp-httplib-dev libsqlite3-dev
   libvalijson-dev libgtest-dev libgmock-dev libbenchmark-dev libboost-math-dev
-  sqlite3 curl librsvg2-bin
+  sqlite3 curl librsvg2-bin python3-vtk9
 )
 # --with-slow: also what the slow tests and the service benchmark use (headless Chromium for
 # the job-page screenshot, wrk for the HTTP load test). Not needed for the default suite.

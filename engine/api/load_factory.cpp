@@ -1,6 +1,8 @@
 #include "engine/api/load_factory.h"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <memory>
 #include <string>
@@ -10,6 +12,7 @@
 #include "engine/loads/borehole_pressure.h"
 #include "engine/loads/grinding.h"
 #include "engine/loads/inflation.h"
+#include "engine/loads/planar_constraint.h"
 #include "engine/loads/quiet_boundary.h"
 #include "engine/loads/trivino_mohanty.h"
 #include "engine/scene/scene_spec.h"
@@ -64,14 +67,34 @@ double total_mass_kg(const ParticleStore& p) {
   return m;
 }
 
+/// Thickness of a one-layer slab: from the lowest sphere bottom to the highest sphere top.
+double z_extent_m(const ParticleStore& p) {
+  double lo = std::numeric_limits<double>::max(), hi = std::numeric_limits<double>::lowest();
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    lo = std::min(lo, p.pz[i] - p.radius[i]);
+    hi = std::max(hi, p.pz[i] + p.radius[i]);
+  }
+  return hi > lo ? hi - lo : 0.0;
+}
+
 std::unique_ptr<Load> borehole(const json& load, const json& scene, const Model& model) {
   BoreholeSettings s;
   s.hole_radius_m = 0.5 * scene["hole_diameter_mm"].get<double>() * kMm;
-  // The scene spans z in [0, length]; the charge starts at the rear face z = 0.
-  s.z_rear_m = 0;
-  s.z_front_m = scene["length_mm"].get<double>() * kMm;
-  s.stemming_m = load["stemming_mm"].get<double>() * kMm;
-  s.vod_m_s = load["vod_m_s"].get<double>();
+  if (scene["kind"] == "disk") {
+    // A disk is one cross-section of the charge, not a charge column: the front would cross its
+    // one-particle thickness in d/VOD (0.14 µs for 1 mm at 7300 m/s), several times shorter than
+    // the ~1 µs rise of p(t), and a delay across one layer has nothing to act on; so the whole
+    // wall is loaded at once, as on Paper I's FEM disks, with no stemming. The faces are the
+    // particles' z extent (z_rear/z_front left NaN), so the wall area is 2πR × thickness.
+    s.stemming_m = 0;
+    s.vod_m_s = std::numeric_limits<double>::max();
+  } else {
+    // The scene spans z in [0, length]; the charge starts at the rear face z = 0.
+    s.z_rear_m = 0;
+    s.z_front_m = scene["length_mm"].get<double>() * kMm;
+    s.stemming_m = load["stemming_mm"].get<double>() * kMm;
+    s.vod_m_s = load["vod_m_s"].get<double>();
+  }
   s.pulse_duration_s = load["pulse_duration_us"].get<double>() * kUs;
   s.post_fraction = load["post_fraction"].get<double>();
   s.post_duration_s = load["post_duration_us"].get<double>() * kUs;
@@ -109,14 +132,16 @@ std::unique_ptr<Load> crack_pressure(const json& load, const json& scene, const 
 std::unique_ptr<Load> quiet_mantle(const json& scene, const Model& model) {
   const double R = 0.5 * scene["diameter_mm"].get<double>() * kMm;
   const double Rh = 0.5 * scene["hole_diameter_mm"].get<double>() * kMm;
-  const double L = scene["length_mm"].get<double>() * kMm;
+  const bool disk = scene["kind"] == "disk";
+  const double L = disk ? z_extent_m(model.particles) : scene["length_mm"].get<double>() * kMm;
   QuietMantleSettings s;
   s.outer_radius_m = R;
   s.length_m = L;
   // Impedance of the assembly as built: its mass over the specimen's volume, and the
   // lattice's own long-wave speed (not the solid's), so the dashpots match what the wave sees.
   s.impedance.bulk_density_kg_m3 = total_mass_kg(model.particles) / (M_PI * (R * R - Rh * Rh) * L);
-  s.impedance.p_wave_speed_m_s = lattice_p_wave_speed_m_s(model);
+  s.impedance.p_wave_speed_m_s =
+      disk ? in_plane_p_wave_speed_m_s(model) : lattice_p_wave_speed_m_s(model);
   return std::make_unique<QuietBoundary>(QuietBoundary::mantle(model.particles, s));
 }
 
@@ -144,6 +169,8 @@ void add_job_loads(const json& job, Model& model, Simulation& sim) {
   }
   if (scene["quiet_mantle"].get<bool>())
     sim.add_load(with_job_pointers([&] { return quiet_mantle(scene, model); }));
+  // Last: it removes the out-of-plane part of everything added before it.
+  if (scene["kind"] == "disk") sim.add_load(std::make_unique<PlanarConstraint>());
 }
 
 }  // namespace brisance

@@ -11,10 +11,12 @@
 
 #include "engine/analysis/fit_api.h"
 #include "engine/api/bands.h"
+#include "engine/api/disk_analysis.h"
 #include "engine/api/load_factory.h"
 #include "engine/api/state_hash.h"
 #include "engine/common/version.h"
 #include "engine/io/job_schema.h"
+#include "engine/io/vtk_writer.h"
 #include "engine/kernel/run_loop.h"
 #include "engine/kernel/stable_timestep.h"
 #include "engine/loads/initial_velocity.h"
@@ -95,6 +97,7 @@ struct ReplicaOutcome {
   double wall_s = 0;
   std::uint64_t state_hash = 0;
   RunOutcome run;
+  json disk;  // disk scenes: radial cracks, crushed zone (engine/api/disk_analysis.h)
 };
 
 }  // namespace
@@ -137,6 +140,11 @@ json run_job(const json& job_in, const RunControl& control) {
     // Band membership is where a particle started: taken before the run moves it.
     const std::vector<double> distance0_m =
         bands ? axial_distances_m(model.particles) : std::vector<double>{};
+    std::optional<DiskRecorder> disk0;
+    if (job["scene"]["kind"] == "disk") disk0.emplace(job["scene"], model);
+    // Snapshots show the first packing only.
+    std::optional<VtkSchedule> vtk =
+        rep == 0 ? VtkSchedule::for_job(job["output"], control.output_dir, model) : std::nullopt;
     const json& load = job["load"];
     if (load["kind"] == "expansion")
       set_expansion_velocity(model.particles, load["strain_rate_per_s"].get<double>());
@@ -168,6 +176,7 @@ json run_job(const json& job_in, const RunControl& control) {
     const double interval_s = control.progress_interval_s;
     loop.on_check = [&](const Simulation& s, const EnergyAccount&) {
       if (control.cancel && control.cancel->load()) return false;
+      if (vtk) vtk->on_check(model, s.steps(), s.time_s());
       const auto now = clock_type::now();
       if (control.on_progress &&
           (std::chrono::duration<double>(now - last_progress).count() >= interval_s ||
@@ -195,6 +204,11 @@ json run_job(const json& job_in, const RunControl& control) {
     o.steps = sim.steps();
     o.broken = sim.broken_beams();
     o.state_hash = state_hash(model.particles);
+    if (vtk) {
+      vtk->at_end(model, sim.steps(), sim.time_s());
+      result["vtk"] = vtk->to_json();
+    }
+    if (disk0) o.disk = disk0->measure(model);
     total_particle_steps += o.steps * o.particles;
 
     const analysis::FragmentLabels labels =
@@ -235,7 +249,9 @@ json run_job(const json& job_in, const RunControl& control) {
                     {"broken_beams", o.broken}, {"wall_s", o.wall_s},
                     {"energy_balance_error", o.energy.balance_error},
                     {"status", to_string(o.run.status)}});
+    if (!o.disk.is_null()) reps.back()["disk"] = o.disk;
   }
+  if (!first.disk.is_null()) result["disk"] = first.disk;
   result["replicas"] = reps;
   char hex[17];
   std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(combined_hash));

@@ -3,6 +3,7 @@
 #include <atomic>
 #include <cstdint>
 #include <functional>
+#include <string>
 
 #include <nlohmann/json.hpp>
 
@@ -26,6 +27,9 @@ struct RunControl {
   double progress_interval_s = 1.0;        ///< wall seconds between on_progress calls
   std::function<void(const Progress&)> on_progress;  ///< called from the running thread
   const std::atomic<bool>* cancel = nullptr;         ///< checked every progress check
+  /// Directory for the job's VTK snapshots (output.vtk_times_us, output.vtk_final): DIR/vtk/
+  /// step_<n>.vtp and DIR/snapshots.pvd. Empty: no snapshots are written (the job service).
+  std::string output_dir;
 };
 
 /// The run failed (instability, NaN, energy blow-up, cancellation); `result` holds what was

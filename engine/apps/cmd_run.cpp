@@ -33,7 +33,8 @@ constexpr const char* kRunUsage =
     "\n"
     "Runs one simulation described by JOB.json (schemas/job.schema.json; \"-\" reads stdin).\n"
     "\n"
-    "  --out DIR           where result.json is written (default: runs/<job name>)\n"
+    "  --out DIR           where result.json is written (default: runs/<job name>), and\n"
+    "                      VTK snapshots (job output.vtk_*): DIR/vtk/, DIR/snapshots.pvd\n"
     "  --threads N         OpenMP threads (default: OpenMP's choice)\n"
     "  --set PATH=VALUE    override one job field by its dotted path, repeatable, e.g.\n"
     "                      --set scene.particle_diameter_mm=0.05 --set scene.size_mm.0=2\n"
@@ -234,6 +235,7 @@ int cmd_run(int argc, char** argv) {
   control.threads = options.threads;
   control.progress_interval_s = validated["run"]["progress_interval_s"].get<double>();
   control.cancel = &g_cancel;
+  control.output_dir = out_dir.string();  // VTK snapshots, when the job's output asks for them
   if (!options.quiet) control.on_progress = [&progress](const Progress& p) { progress.update(p); };
 
   g_cancel.store(false);

@@ -420,20 +420,20 @@ void check_cross_fields(const json& job) {
                            " (mm)");
   }
   const std::string load_kind = job["load"]["kind"].get<std::string>();
-  if (load_kind == "borehole" &&
-      !(scene["kind"] == "cylinder" && scene["hole_diameter_mm"].get<double>() > 0))
+  const bool has_mantle = scene["kind"] == "cylinder" || scene["kind"] == "disk";
+  if (load_kind == "borehole" && !(has_mantle && scene["hole_diameter_mm"].get<double>() > 0))
     throw InputError("/load/kind",
                      "load.kind = \"borehole\" needs a borehole to load: scene.kind = \"cylinder\" "
-                     "with scene.hole_diameter_mm > 0 (mm); got scene.kind = " +
+                     "or \"disk\" with scene.hole_diameter_mm > 0 (mm); got scene.kind = " +
                          scene["kind"].dump() + ", scene.hole_diameter_mm = " +
                          format_number(scene["hole_diameter_mm"].get<double>()));
   if ((load_kind == "inflation" || load_kind == "grinding") && scene["kind"] != "cylinder")
     throw InputError("/load/kind", "load.kind = \"" + load_kind +
                                        "\" acts about the cylinder axis and needs scene.kind = "
                                        "\"cylinder\"; got scene.kind = " + scene["kind"].dump());
-  if (scene["quiet_mantle"].get<bool>() && scene["kind"] != "cylinder")
+  if (scene["quiet_mantle"].get<bool>() && !has_mantle)
     throw InputError("/scene/quiet_mantle",
-                     "scene.quiet_mantle = true needs a mantle: scene.kind = \"cylinder\"; got "
+                     "scene.quiet_mantle = true needs a mantle: scene.kind = \"cylinder\" or \"disk\"; got "
                      "scene.kind = " + scene["kind"].dump());
 }
 

@@ -9,6 +9,7 @@
 #include "engine/scene/bonds.h"
 #include "engine/scene/crack_cut.h"
 #include "engine/scene/deposition_packing.h"
+#include "engine/scene/disk_packing.h"
 #include "engine/scene/fcc_packing.h"
 #include "engine/scene/morton.h"
 #include "engine/scene/packing_measure.h"
@@ -71,6 +72,10 @@ SceneEstimate fcc_box_estimate(const SceneSpec& s) {
 }
 
 SceneEstimate estimate(const SceneSpec& s) {
+  if (s.domain.kind == ShapeKind::disk) {
+    const DiskEstimate d = estimate_disk(s.domain, s.diameter_m);
+    return {d.particles, d.beams};
+  }
   const bool fcc = s.packing == PackingKind::fcc;
   // Absurd scenes must still give a representable (huge) count, so the guards can refuse them.
   const auto count = [](double v) {
@@ -133,7 +138,9 @@ Model build_scene(const nlohmann::json& scene, const Material& material, std::ui
   }
 
   SphereList spheres;
-  if (spec.packing == PackingKind::fcc) {
+  if (spec.domain.kind == ShapeKind::disk) {
+    spheres = disk_packing(spec.domain, spec.diameter_m);
+  } else if (spec.packing == PackingKind::fcc) {
     spheres = fcc_packing(spec.domain, spec.diameter_m);
   } else {
     spheres = deposition_packing(

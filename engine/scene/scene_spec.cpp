@@ -115,9 +115,23 @@ SceneSpec parse_scene(const nlohmann::json& scene) {
     s.domain.radius_m = 0.5 * diameter * kMm;
     s.domain.length_m = length * kMm;
     s.domain.hole_radius_m = 0.5 * hole * kMm;
+  } else if (kind == "disk") {
+    // Paper I's FEM disk: a slab one particle layer thick; the thickness follows the particles.
+    s.domain.kind = ShapeKind::disk;
+    const double diameter = number(scene, "diameter_mm");
+    const double hole = number(scene, "hole_diameter_mm");
+    check_range("diameter_mm", diameter, 0.0, 1e4, true, " mm");
+    if (!(hole >= 0.0 && hole < diameter)) {
+      throw InputError(pointer("hole_diameter_mm"),
+                       "scene.hole_diameter_mm = " + fmt(hole) +
+                           " mm is out of range; allowed 0 <= hole_diameter_mm < diameter_mm = " +
+                           fmt(diameter) + " mm");
+    }
+    s.domain.radius_m = 0.5 * diameter * kMm;
+    s.domain.hole_radius_m = 0.5 * hole * kMm;
   } else {
     throw InputError(pointer("kind"), "scene.kind = \"" + kind +
-                                          "\" is not supported; allowed \"box\", \"cylinder\"");
+                                          "\" is not supported; allowed \"box\", \"cylinder\", \"disk\"");
   }
 
   const double d1 = number(scene, "particle_diameter_mm");
@@ -148,6 +162,19 @@ SceneSpec parse_scene(const nlohmann::json& scene) {
                      "scene.particle_diameter_2_mm = " + fmt(d2) +
                          " mm: an fcc lattice is monodisperse; allowed 0 (or use packing "
                          "\"random\" for a bidisperse packing)");
+  }
+
+  if (s.domain.kind == ShapeKind::disk) {
+    // One layer of equal spheres in the plane (the (111) plane of an FCC lattice).
+    if (s.bidisperse())
+      throw InputError(pointer("particle_diameter_2_mm"),
+                       "scene.particle_diameter_2_mm = " + fmt(d2) +
+                           " mm: a disk is one layer of equal particles; allowed 0");
+    if (s.packing != PackingKind::fcc)
+      throw InputError(pointer("packing"), "scene.packing = \"" + packing +
+                                               "\" is not supported for a disk; allowed \"fcc\" "
+                                               "(a triangular layer, the (111) plane of FCC)");
+    s.domain.length_m = s.diameter_m;
   }
 
   s.bond_tolerance = number(scene, "bond_tolerance");
