@@ -44,7 +44,9 @@ def save(fig, folder, stem):
 def plot_crack(rows, folder):
     fig, ax = plt.subplots(1, 2, figsize=(9, 3.6))
     wall = [num(r, "wall_s") for r in rows]
-    err = [abs(num(r, "alpha_error_vs_5_3")) for r in rows]
+    # |α − 5/3|, from α itself when the error column is empty.
+    err = [abs(num(r, "alpha_error_vs_5_3")) if not math.isnan(num(r, "alpha_error_vs_5_3"))
+           else abs(abs(num(r, "alpha")) - 5 / 3) for r in rows]
     aerr = [num(r, "alpha_err") for r in rows]
     sf = [num(r, "s_f") for r in rows]
     sferr = [num(r, "s_f_err") for r in rows]
@@ -119,7 +121,7 @@ def plot_threads(rows, folder):
     ax[1].plot([1, tmax], [1, tmax], "k:", lw=1, label="ideal")
     ax[0].set(xlabel="threads", ylabel="particle-steps/s", title="(c) full step throughput")
     ax[1].set(xlabel="threads", ylabel="speed-up over 1 thread", title="(c) thread scaling")
-    loads = sorted({r["load1"] for r in rows})
+    loads = sorted({num(r, "load1") for r in rows})
     fig.suptitle(f"load average during the runs: {loads[0]} … {loads[-1]}", fontsize=8)
     for a in ax:
         a.set_xticks(range(1, int(tmax) + 1))
