@@ -260,3 +260,45 @@ TEST(CrackCubeJob, CrackPressureOnAPlainBoxIsRefused) {
 
 }  // namespace
 }  // namespace brisance
+
+namespace brisance {
+namespace {
+
+// Paper IV Table IV, reduced: a 2 mm cube (about 8k particles of 0.1 mm; the paper: 3 mm),
+// two packings per confinement (the paper: five), three of the six confinements of the
+// issue. The targets are the paper's: fines exponent within ±0.1 of 5/3 at p0 >= −0.05 and
+// >= 2.1 at p0 = −0.2. bench/speed_accuracy/crack_p0_sweep.sh runs the full sweep.
+TEST(CrackCubeJob, PaperIVTableIVReducedSlow) {
+  struct Row {
+    double p0, alpha, fine_slope;
+  };
+  std::vector<Row> rows;
+  for (const double p0 : {-0.2, 0.0, 0.15}) {
+    json job = example();
+    job["scene"]["size_mm"] = 2.0;
+    job["scene"]["crack"]["width_mm"] = 2.0 / 3.0;
+    job["load"]["p0"] = p0;
+    job["replicas"] = 2;
+    const json r = run_job(job, {});
+    ASSERT_EQ(r["status"], "succeeded") << p0;
+    const json& fit = r["fit"];
+    const json& fine = r["regions"]["fine"];
+    const double alpha = fit.value("alpha", json()).is_number() ? fit["alpha"].get<double>() : NAN;
+    const double slope = fine.value("slope", json()).is_number() ? fine["slope"].get<double>() : NAN;
+    rows.push_back({p0, alpha, slope});
+    std::printf("[Table IV reduced] p0 %+.2f: alpha %.3f, fine slope %.3f, largest %.3f, %llu "
+                "fragments\n",
+                p0, alpha, slope, r["fragments"]["largest_mass_fraction"].get<double>(),
+                static_cast<unsigned long long>(r["fragments"]["count"].get<std::uint64_t>()));
+  }
+  for (const Row& row : rows) {
+    if (row.p0 >= -0.05) {
+      EXPECT_NEAR(row.alpha, 5.0 / 3.0, 0.1) << "p0 = " << row.p0;
+    } else {
+      EXPECT_GE(row.alpha, 2.1) << "p0 = " << row.p0;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace brisance
