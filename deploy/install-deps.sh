@@ -12,10 +12,11 @@ packages=(
   libvalijson-dev libgtest-dev libgmock-dev libbenchmark-dev libboost-math-dev
   sqlite3 curl librsvg2-bin python3-vtk9
 )
-# --with-slow: also what the slow tests and the service benchmark use (headless Chromium for
-# the job-page screenshot, wrk for the HTTP load test). Not needed for the default suite.
+# --with-slow: also what the slow tests and the benchmarks use (headless Chromium for the
+# job-page screenshot, wrk for the HTTP load test, Yade and LAMMPS with GNU time for
+# bench/peers.sh, matplotlib for bench/speed_accuracy/plot.py). Not needed for the default suite.
 if [[ "${1:-}" == "--with-slow" ]]; then
-  packages+=(chromium wrk)
+  packages+=(chromium wrk yade lammps time python3-matplotlib)
 fi
 missing=()
 for p in "${packages[@]}"; do
