@@ -59,11 +59,12 @@ double physical_memory_bytes() {
   return pages > 0 && page > 0 ? static_cast<double>(pages) * page : 0.0;
 }
 
-/// Peak bytes of a run: particle arrays, beams with their per-step results and adjacency,
-/// contacts' lists, and the scene builder's temporaries (about one more particle set).
+/// Peak bytes of a run: particle arrays, beams and the kernel's adjacency (no per-beam
+/// results), contacts' lists, and the scene builder's temporaries (about one more particle set).
 double estimate_bytes(const SceneEstimate& e) {
-  const double per_particle = 2.0 * ParticleStore::bytes_per_particle() + 4 + 64;
-  const double per_beam = BeamStore::bytes_per_beam() + BeamResults::bytes_per_beam() + 2 * 5;
+  const double per_particle =
+      2.0 * ParticleStore::bytes_per_particle() + Adjacency::bytes_per_particle() + 64;
+  const double per_beam = BeamStore::bytes_per_beam() + Adjacency::max_bytes_per_beam();
   return per_particle * e.particles + per_beam * e.beams;
 }
 

@@ -1,7 +1,10 @@
 #include "engine/kernel/beam_forces.h"
 
+#include <algorithm>
 #include <cmath>
 
+#include "engine/kernel/beam_chunk.h"
+#include "engine/kernel/owner_blocks.h"
 #include "engine/kernel/parallel.h"
 
 namespace brisance {
@@ -10,35 +13,169 @@ void BeamResults::resize(std::size_t n) {
   for (auto* v : {&fx, &fy, &fz, &tix, &tiy, &tiz, &tjx, &tjy, &tjz}) v->assign(n, 0.0);
 }
 
+namespace {
+
+/// Stiffness constants and fracture parameters shared by all beams of one pass.
+struct PassConstants {
+  double EA, EI, GIc, eps_crit, kb;
+  explicit PassConstants(const Model& m)
+      : EA(m.section.E_Pa * m.section.area()),
+        EI(m.section.E_Pa * m.section.I()),
+        GIc(m.section.G_Pa * m.section.Ic()),
+        eps_crit(m.material.strain_threshold),
+        kb(m.material.bending_factor) {}
+  BeamStiffness stiffness(const BeamStore& b, std::size_t k, double L0) const {
+    const double f = b.stiffness_factor[k] / L0;
+    return {f * EA, f * EI, f * GIc};
+  }
+};
+
+/// Tests beam k (intact) for fracture; if it breaks, marks it and books its energies.
+/// Otherwise returns its loads in `l`. One function for both passes and both phases, so the
+/// owner and the incoming side compute bit-identical loads.
+inline bool load_or_break(Model& m, const PassConstants& c, std::size_t k, bool allow_fracture,
+                          double contact_stiffness_N_m, BeamPassStats& s, BeamLoads& l) {
+  const ParticleStore& p = m.particles;
+  BeamStore& b = m.beams;
+  const BeamDeformation d = beam_deformation(p, b, k);
+  const double L0 = b.rest_length[k];
+  const BeamStiffness stiff = c.stiffness(b, k, L0);
+  if (allow_fracture && breaks(d, L0, c.kb, c.eps_crit)) {
+    b.intact[k] = 0;
+    ++s.newly_broken;
+    s.broken_energy_J += beam_energy_J(d, L0, stiff);
+    const double overlap = p.radius[b.i[k]] + p.radius[b.j[k]] - d.length;
+    if (overlap > 0) s.contact_onset_J += 0.5 * contact_stiffness_N_m * overlap * overlap;
+    return false;
+  }
+  l = beam_loads(d, L0, stiff);
+  return true;
+}
+
+}  // namespace
+
+namespace {
+/// Raw views of the force and torque accumulators, so the scatter loops keep them in registers.
+struct Accumulators {
+  double *fx, *fy, *fz, *tx, *ty, *tz;
+  explicit Accumulators(ParticleStore& p)
+      : fx(p.fx.data()), fy(p.fy.data()), fz(p.fz.data()),
+        tx(p.tx.data()), ty(p.ty.data()), tz(p.tz.data()) {}
+};
+}  // namespace
+
+BeamPassStats beam_pass(Model& m, const Adjacency& adj, bool allow_fracture,
+                        double contact_stiffness_N_m) {
+  ParticleStore& p = m.particles;
+  BeamStore& b = m.beams;
+  const PassConstants c(m);
+  const BeamChunkInput owner_in(m, allow_fracture), incoming_in(m, false);
+  const std::uint32_t* order = adj.order.empty() ? nullptr : adj.order.data();
+  const std::uint32_t* bi = b.i.data();
+  const std::uint32_t* bj = b.j.data();
+  std::uint32_t* tags = p.tag.data();
+  const Accumulators acc(p);
+  // Phase 1: the block's own beams, chunk by chunk in owner order; loads go to i, and to j
+  // when j is in the block. Fracture is decided here, once per beam.
+  auto own = [&](std::size_t p0, std::size_t p1) {
+    BeamPassStats s;
+    // Locals, not captures: the loop's byte stores (tags, intact flags) may alias anything
+    // reached through a reference, which would reload every pointer for every beam.
+    const Accumulators a = acc;
+    const std::uint32_t* const ord = order;
+    const std::uint32_t* const i_of = bi;
+    const std::uint32_t* const j_of = bj;
+    std::uint32_t* const tg = tags;
+    std::fill(a.fx + p0, a.fx + p1, 0.0);
+    std::fill(a.fy + p0, a.fy + p1, 0.0);
+    std::fill(a.fz + p0, a.fz + p1, 0.0);
+    std::fill(a.tx + p0, a.tx + p1, 0.0);
+    std::fill(a.ty + p0, a.ty + p1, 0.0);
+    std::fill(a.tz + p0, a.tz + p1, 0.0);
+    BeamChunk ch;
+    // The owner order groups beams by i: i's loads are summed in registers over its run of
+    // beams and added once. j's are added to memory directly.
+    std::uint32_t run_i = static_cast<std::uint32_t>(p0);
+    double sfx = 0, sfy = 0, sfz = 0, stx = 0, sty = 0, stz = 0;
+    auto flush = [&]() {
+      a.fx[run_i] += sfx; a.fy[run_i] += sfy; a.fz[run_i] += sfz;
+      a.tx[run_i] += stx; a.ty[run_i] += sty; a.tz[run_i] += stz;
+      sfx = sfy = sfz = stx = sty = stz = 0;
+    };
+    const std::size_t span = p1 - p0;
+    const std::uint32_t a_end = adj.first[p1];
+    for (std::uint32_t a0 = adj.first[p0]; a0 < a_end; a0 += kBeamChunk) {
+      const int count = static_cast<int>(std::min<std::uint32_t>(kBeamChunk, a_end - a0));
+      compute_beam_chunk(owner_in, ord ? ord + a0 : nullptr, a0, count, ch);
+      for (int l = 0; l < count; ++l) {
+        const std::uint32_t k = ord ? ord[a0 + l] : a0 + l;
+        const std::uint32_t i = i_of[k], j = j_of[k];
+        if (i != run_i) {
+          flush();
+          run_i = i;
+        }
+        const bool local = std::size_t{j} - p0 < span;  // p0 ≤ j < p1
+        if (ch.state[l] != kLaneLoaded) {
+          if (ch.state[l] == kLaneBreaksNow) {
+            b.intact[k] = 0;
+            ++s.newly_broken;
+            const BeamDeformation d = beam_deformation(p, b, k);
+            const double L0 = b.rest_length[k];
+            s.broken_energy_J += beam_energy_J(d, L0, c.stiffness(b, k, L0));
+            const double overlap = p.radius[i] + p.radius[j] - d.length;
+            if (overlap > 0) s.contact_onset_J += 0.5 * contact_stiffness_N_m * overlap * overlap;
+          }
+          tg[i] |= tag::lost_beam;
+          if (local) tg[j] |= tag::lost_beam;
+          continue;
+        }
+        sfx += ch.fx[l]; sfy += ch.fy[l]; sfz += ch.fz[l];
+        stx += ch.tix[l]; sty += ch.tiy[l]; stz += ch.tiz[l];
+        if (local) {
+          a.fx[j] -= ch.fx[l]; a.fy[j] -= ch.fy[l]; a.fz[j] -= ch.fz[l];
+          a.tx[j] += ch.tjx[l]; a.ty[j] += ch.tjy[l]; a.tz[j] += ch.tjz[l];
+        }
+      }
+    }
+    flush();
+    return s;
+  };
+  // Phase 2: beams whose j end is in this block and whose owner is not, computed again for j.
+  auto incoming = [&](std::size_t, std::size_t, std::uint32_t x0, std::uint32_t x1) {
+    const Accumulators a = acc;
+    const std::uint32_t* const in_ids = adj.incoming.data();
+    const std::uint32_t* const j_of = bj;
+    std::uint32_t* const tg = tags;
+    BeamChunk ch;
+    for (std::uint32_t a0 = x0; a0 < x1; a0 += kBeamChunk) {
+      const int count = static_cast<int>(std::min<std::uint32_t>(kBeamChunk, x1 - a0));
+      compute_beam_chunk(incoming_in, in_ids + a0, 0, count, ch);
+      for (int l = 0; l < count; ++l) {
+        const std::uint32_t j = j_of[in_ids[a0 + l]];
+        if (ch.state[l] != kLaneLoaded) {
+          tg[j] |= tag::lost_beam;
+          continue;
+        }
+        a.fx[j] -= ch.fx[l]; a.fy[j] -= ch.fy[l]; a.fz[j] -= ch.fz[l];
+        a.tx[j] += ch.tjx[l]; a.ty[j] += ch.tjy[l]; a.tz[j] += ch.tjz[l];
+      }
+    }
+  };
+  return owner_pass<BeamPassStats>(adj, p.size(), own, incoming);
+}
+
 BeamPassStats compute_beam_pass(Model& m, BeamResults& out, bool allow_fracture,
                                 double contact_stiffness_N_m) {
   BeamStore& b = m.beams;
-  const ParticleStore& p = m.particles;
   const std::size_t n = b.size();
   if (out.fx.size() != n) out.resize(n);
-  const double eps_crit = m.material.strain_threshold;
-  const double kb = m.material.bending_factor;
-  const double EA = m.section.E_Pa * m.section.area(), EI = m.section.E_Pa * m.section.I(),
-               GIc = m.section.G_Pa * m.section.Ic();
+  const PassConstants c(m);
   return blocked_reduce<BeamPassStats>(n, [&](std::size_t b0, std::size_t b1) {
     BeamPassStats s;
     for (std::size_t k = b0; k < b1; ++k) {
       BeamLoads l{};
-      if (b.intact[k]) {
-        const BeamDeformation d = beam_deformation(p, b, k);
-        const double L0 = b.rest_length[k];
-        const double f = b.stiffness_factor[k] / L0;
-        const BeamStiffness stiff{f * EA, f * EI, f * GIc};
-        if (allow_fracture && breaks(d, L0, kb, eps_crit)) {
-          b.intact[k] = 0;
-          ++s.newly_broken;
-          s.broken_energy_J += beam_energy_J(d, L0, stiff);
-          const double overlap = p.radius[b.i[k]] + p.radius[b.j[k]] - d.length;
-          if (overlap > 0) s.contact_onset_J += 0.5 * contact_stiffness_N_m * overlap * overlap;
-        } else {
-          l = beam_loads(d, L0, stiff);
-        }
-      }
+      if (b.intact[k] && !load_or_break(m, c, k, allow_fracture, contact_stiffness_N_m, s, l))
+        l = BeamLoads{};
       out.fx[k] = l.force_i.x; out.fy[k] = l.force_i.y; out.fz[k] = l.force_i.z;
       out.tix[k] = l.torque_i.x; out.tiy[k] = l.torque_i.y; out.tiz[k] = l.torque_i.z;
       out.tjx[k] = l.torque_j.x; out.tjy[k] = l.torque_j.y; out.tjz[k] = l.torque_j.z;
@@ -64,26 +201,45 @@ double beam_elastic_energy(const Model& m) {
 void gather_beam_loads(Model& m, const Adjacency& adj, const BeamResults& r) {
   ParticleStore& p = m.particles;
   const BeamStore& b = m.beams;
-  for_blocks(p.size(), [&](std::size_t p0, std::size_t p1) {
+  auto own = [&](std::size_t p0, std::size_t p1) {
     for (std::size_t q = p0; q < p1; ++q) {
-      double fx = 0, fy = 0, fz = 0, tx = 0, ty = 0, tz = 0;
-      bool lost = false;
-      for (std::uint32_t a = adj.offset[q]; a < adj.offset[q + 1]; ++a) {
-        const std::uint32_t k = adj.beam[a];
-        lost |= !b.intact[k];
-        if (adj.is_i_end[a]) {
-          fx += r.fx[k]; fy += r.fy[k]; fz += r.fz[k];
-          tx += r.tix[k]; ty += r.tiy[k]; tz += r.tiz[k];
-        } else {
-          fx -= r.fx[k]; fy -= r.fy[k]; fz -= r.fz[k];
-          tx += r.tjx[k]; ty += r.tjy[k]; tz += r.tjz[k];
+      p.fx[q] = p.fy[q] = p.fz[q] = 0;
+      p.tx[q] = p.ty[q] = p.tz[q] = 0;
+    }
+    for (std::size_t q = p0; q < p1; ++q) {
+      Vec3 f, t;  // q's own beams summed first, then added (the order beam_pass uses)
+      for (std::uint32_t a = adj.first[q]; a < adj.first[q + 1]; ++a) {
+        const std::uint32_t k = adj.owned_beam(a), j = b.j[k];
+        const bool local = j >= p0 && j < p1;
+        if (!b.intact[k]) {
+          p.tag[q] |= tag::lost_beam;
+          if (local) p.tag[j] |= tag::lost_beam;
+          continue;
+        }
+        f += Vec3{r.fx[k], r.fy[k], r.fz[k]};
+        t += Vec3{r.tix[k], r.tiy[k], r.tiz[k]};
+        if (local) {
+          p.fx[j] -= r.fx[k]; p.fy[j] -= r.fy[k]; p.fz[j] -= r.fz[k];
+          p.tx[j] += r.tjx[k]; p.ty[j] += r.tjy[k]; p.tz[j] += r.tjz[k];
         }
       }
-      p.fx[q] = fx; p.fy[q] = fy; p.fz[q] = fz;
-      p.tx[q] = tx; p.ty[q] = ty; p.tz[q] = tz;
-      if (lost) p.tag[q] |= tag::lost_beam;
+      p.fx[q] += f.x; p.fy[q] += f.y; p.fz[q] += f.z;
+      p.tx[q] += t.x; p.ty[q] += t.y; p.tz[q] += t.z;
     }
-  });
+    return 0.0;
+  };
+  auto incoming = [&](std::size_t, std::size_t, std::uint32_t x0, std::uint32_t x1) {
+    for (std::uint32_t x = x0; x < x1; ++x) {
+      const std::uint32_t k = adj.incoming[x], j = b.j[k];
+      if (!b.intact[k]) {
+        p.tag[j] |= tag::lost_beam;
+        continue;
+      }
+      p.fx[j] -= r.fx[k]; p.fy[j] -= r.fy[k]; p.fz[j] -= r.fz[k];
+      p.tx[j] += r.tjx[k]; p.ty[j] += r.tjy[k]; p.tz[j] += r.tjz[k];
+    }
+  };
+  owner_pass<double>(adj, p.size(), own, incoming);
 }
 
 namespace {
@@ -109,30 +265,41 @@ void apply_linear_stiffness(const Model& m, const Adjacency& adj, const std::vec
                             std::vector<double>& y) {
   const BeamStore& b = m.beams;
   const std::size_t np = m.particles.size();
-  y.assign(6 * np, 0.0);
-  // Per particle, recompute each adjacent beam: no scatter, so no race and a fixed order.
-  for_blocks(np, [&](std::size_t p0, std::size_t p1) {
-    for (std::size_t q = p0; q < p1; ++q) {
-      double* yq = &y[6 * q];
-      for (std::uint32_t a = adj.offset[q]; a < adj.offset[q + 1]; ++a) {
-        const std::uint32_t k = adj.beam[a];
+  y.resize(6 * np);
+  auto loads = [&](std::uint32_t k, Vec3& fi, Vec3& ti, Vec3& tj) {
+    const double L0 = b.rest_length[k];
+    linear_beam({b.ax[k], b.ay[k], b.az[k]}, L0,
+                beam_stiffness(m.section, L0, b.stiffness_factor[k]), &x[6 * b.i[k]],
+                &x[6 * b.j[k]], fi, ti, tj);
+  };
+  // y = K x is minus the restoring load.
+  auto sub = [](double* yq, const Vec3& f, const Vec3& t) {
+    yq[0] -= f.x; yq[1] -= f.y; yq[2] -= f.z;
+    yq[3] -= t.x; yq[4] -= t.y; yq[5] -= t.z;
+  };
+  auto own = [&](std::size_t p0, std::size_t p1) {
+    std::fill(y.begin() + 6 * p0, y.begin() + 6 * p1, 0.0);
+    for (std::size_t q = p0; q < p1; ++q)
+      for (std::uint32_t a = adj.first[q]; a < adj.first[q + 1]; ++a) {
+        const std::uint32_t k = adj.owned_beam(a), j = b.j[k];
         if (!b.intact[k]) continue;
-        const double L0 = b.rest_length[k];
         Vec3 fi, ti, tj;
-        linear_beam({b.ax[k], b.ay[k], b.az[k]}, L0,
-                    beam_stiffness(m.section, L0, b.stiffness_factor[k]), &x[6 * b.i[k]],
-                    &x[6 * b.j[k]], fi, ti, tj);
-        // y = K x is minus the restoring load.
-        if (adj.is_i_end[a]) {
-          yq[0] -= fi.x; yq[1] -= fi.y; yq[2] -= fi.z;
-          yq[3] -= ti.x; yq[4] -= ti.y; yq[5] -= ti.z;
-        } else {
-          yq[0] += fi.x; yq[1] += fi.y; yq[2] += fi.z;
-          yq[3] -= tj.x; yq[4] -= tj.y; yq[5] -= tj.z;
-        }
+        loads(k, fi, ti, tj);
+        sub(&y[6 * q], fi, ti);
+        if (j >= p0 && j < p1) sub(&y[6 * j], -fi, tj);
       }
+    return 0.0;
+  };
+  auto incoming = [&](std::size_t, std::size_t, std::uint32_t x0, std::uint32_t x1) {
+    for (std::uint32_t a = x0; a < x1; ++a) {
+      const std::uint32_t k = adj.incoming[a];
+      if (!b.intact[k]) continue;
+      Vec3 fi, ti, tj;
+      loads(k, fi, ti, tj);
+      sub(&y[6 * b.j[k]], -fi, tj);
     }
-  });
+  };
+  owner_pass<double>(adj, np, own, incoming);
 }
 
 }  // namespace brisance

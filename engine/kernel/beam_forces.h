@@ -18,16 +18,16 @@ struct BeamDeformation {
   double twist = 0;      ///< rotation of end j relative to end i about the rest axis, rad
 };
 
-/// Deformation of beam k from the particles' current positions and orientations.
-inline BeamDeformation beam_deformation(const ParticleStore& p, const BeamStore& b, std::size_t k) {
-  const std::uint32_t i = b.i[k], j = b.j[k];
-  const Vec3 d{p.px[j] - p.px[i], p.py[j] - p.py[i], p.pz[j] - p.pz[i]};
+/// Deformation of a beam from its chord d = x_j − x_i, `root` = √(d·d), its ends' orientations
+/// and its rest chord direction a0 (body frame). Branch- and call-free, so the chunked beam
+/// loop can vectorize it (the square root is taken outside: std::sqrt keeps a libm call for
+/// errno that blocks vectorization).
+inline BeamDeformation beam_deformation_from_root(const Vec3& d, double root, const Quat& qi,
+                                                  const Quat& qj, const Vec3& a0) {
   BeamDeformation out;
-  const double inv_len = 1.0 / std::sqrt(dot(d, d));
+  const double inv_len = 1.0 / root;
   out.length = dot(d, d) * inv_len;
   out.e = inv_len * d;
-  const Vec3 a0{b.ax[k], b.ay[k], b.az[k]};
-  const Quat qi{p.qw[i], p.qx[i], p.qy[i], p.qz[i]}, qj{p.qw[j], p.qx[j], p.qy[j], p.qz[j]};
   // Each end's arm is the rest chord carried by its particle's rotation; its deviation from
   // the current chord is that end's bending rotation (sin of the angle, ⊥ e).
   out.theta_i = cross(out.e, rotate(qi, a0));
@@ -43,6 +43,18 @@ inline BeamDeformation beam_deformation(const ParticleStore& p, const BeamStore&
   return out;
 }
 
+inline BeamDeformation beam_deformation(const Vec3& d, const Quat& qi, const Quat& qj,
+                                        const Vec3& a0) {
+  return beam_deformation_from_root(d, std::sqrt(dot(d, d)), qi, qj, a0);
+}
+
+/// Deformation of beam k from the particles' current positions and orientations.
+inline BeamDeformation beam_deformation(const ParticleStore& p, const BeamStore& b, std::size_t k) {
+  const std::uint32_t i = b.i[k], j = b.j[k];
+  return beam_deformation(Vec3{p.px[j] - p.px[i], p.py[j] - p.py[i], p.pz[j] - p.pz[i]},
+                          p.orientation(i), p.orientation(j), Vec3{b.ax[k], b.ay[k], b.az[k]});
+}
+
 /// Beam stiffness constants (Eq. 2.27 names), with the beam's stiffness factor applied.
 struct BeamStiffness {
   double axial;    ///< α = EA/L0, N/m
@@ -56,11 +68,11 @@ inline BeamStiffness beam_stiffness(const BeamSection& s, double L0, double fact
 
 /// Fracture test of DESIGN §3.3, (L − L0)/L0 + k_b |θi − θj| > ε_crit, without the square
 /// root: the bending term is compared squared once the strain alone is below the threshold.
+/// Branch-free (both terms always evaluated), so it vectorizes.
 inline bool breaks(const BeamDeformation& d, double L0, double bending_factor, double eps_crit) {
   const double margin = eps_crit - (d.length - L0) / L0;
-  if (margin < 0) return true;
   const Vec3 dt = d.theta_i - d.theta_j;
-  return bending_factor * bending_factor * dot(dt, dt) > margin * margin;
+  return (margin < 0) | (bending_factor * bending_factor * dot(dt, dt) > margin * margin);
 }
 
 /// Loads exerted by one beam: force on end i (end j gets the opposite) and torques on both ends.
@@ -89,7 +101,7 @@ inline double beam_energy_J(const BeamDeformation& d, double L0, const BeamStiff
          0.5 * k.torsion * d.twist * d.twist;
 }
 
-/// Per-beam results of one force pass, gathered per particle afterwards.
+/// Per-beam results of the reference pass compute_beam_pass (the step itself stores none).
 struct BeamResults {
   std::vector<double> fx, fy, fz;        ///< force on end i
   std::vector<double> tix, tiy, tiz;     ///< torque on end i
@@ -112,17 +124,25 @@ struct BeamPassStats {
   }
 };
 
-/// Computes every intact beam's loads into `out`, and breaks (irreversibly) the beams whose
-/// fracture measure exceeds the material's threshold. Broken beams get zero loads.
-/// `contact_stiffness_N_m` (0 when contacts are off) prices the overlap of newly broken pairs.
+/// The step's beam pass: computes every intact beam's loads, breaks (irreversibly) the beams
+/// whose fracture measure exceeds the material's threshold, and writes each particle's beam
+/// force and torque (overwriting p.f, p.t); tags particles that have lost a beam. Beams are
+/// visited through `adj`'s owner blocks, so no per-beam results are stored and the sums are
+/// the same for any thread count. `contact_stiffness_N_m` (0 when contacts are off) prices the
+/// overlap of newly broken pairs. `adj` must have been built from m.beams.
+BeamPassStats beam_pass(Model& m, const Adjacency& adj, bool allow_fracture,
+                        double contact_stiffness_N_m = 0);
+
+/// Reference form of the same pass (tests, verification): each intact beam's loads into `out`,
+/// one entry per beam, breaking beams as beam_pass does. Broken beams get zero loads.
 BeamPassStats compute_beam_pass(Model& m, BeamResults& out, bool allow_fracture,
                                 double contact_stiffness_N_m = 0);
 
 /// Elastic energy stored in the intact beams, J.
 double beam_elastic_energy(const Model& m);
 
-/// Adds the gathered beam loads to the particles' force/torque (which this overwrites), and
-/// tags particles that have lost a beam.
+/// Sets the particles' force/torque to the sum of the per-beam loads `r` (reference path for
+/// compute_beam_pass), and tags particles that have lost a beam.
 void gather_beam_loads(Model& m, const Adjacency& adj, const BeamResults& r);
 
 /// The linear stiffness operator of all intact beams around the rest state: y = K x, with x

@@ -78,12 +78,7 @@ void Contacts::rebuild(const ParticleStore& p) {
 }
 
 bool Contacts::bonded(const Model& m, const Adjacency& adj, std::uint32_t i, std::uint32_t j) {
-  for (std::uint32_t a = adj.offset[i]; a < adj.offset[i + 1]; ++a) {
-    const std::uint32_t k = adj.beam[a];
-    const std::uint32_t other = adj.is_i_end[a] ? m.beams.j[k] : m.beams.i[k];
-    if (other == j && m.beams.intact[k]) return true;
-  }
-  return false;
+  return adj.bonded(m.beams, i, j);
 }
 
 namespace {

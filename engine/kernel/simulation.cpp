@@ -30,13 +30,12 @@ void Simulation::add_load(std::unique_ptr<Load> load) { loads_.push_back(std::mo
 
 void Simulation::compute_forces() {
   const BeamPassStats s =
-      compute_beam_pass(model_, beam_results_, settings_.fracture && started_,
-                        settings_.contacts ? contacts_.parameters().stiffness_N_m : 0.0);
+      beam_pass(model_, adj_, settings_.fracture && started_,
+                settings_.contacts ? contacts_.parameters().stiffness_N_m : 0.0);
   contact_onset_J_ += s.contact_onset_J;
   broken_total_ += s.newly_broken;
   broken_since_compact_ += s.newly_broken;
   broken_energy_J_ += s.broken_energy_J;
-  gather_beam_loads(model_, adj_, beam_results_);
   double power = 0;
   if (settings_.contacts)
     power = contacts_.add_forces(model_, adj_, s.newly_broken > 0).dissipated_power_W;
@@ -53,6 +52,61 @@ void Simulation::start() {
   energy_scale_J_ = std::max(e.mechanical_J(), 0.0);
 }
 
+namespace {
+
+/// Half kick of particle i; `first` marks the step's first half (damp, then kick), else the
+/// second (kick, then damp). Returns the kinetic energy the exact decay v ← g v removed.
+inline double half_kick(ParticleStore& p, std::size_t i, double h, double g, bool damped,
+                        bool first) {
+  const double im = p.inv_mass[i], ii = p.inv_inertia[i];
+  if (im == 0) {
+    p.vx[i] = p.vy[i] = p.vz[i] = 0;
+  }
+  if (ii == 0) {
+    p.wx[i] = p.wy[i] = p.wz[i] = 0;
+  }
+  if (im == 0 && ii == 0) return 0;
+  auto damp = [&]() {
+    const double v2 = p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i] + p.vz[i] * p.vz[i];
+    const double w2 = p.wx[i] * p.wx[i] + p.wy[i] * p.wy[i] + p.wz[i] * p.wz[i];
+    p.vx[i] *= g; p.vy[i] *= g; p.vz[i] *= g;
+    p.wx[i] *= g; p.wy[i] *= g; p.wz[i] *= g;
+    return 0.5 * (1 - g * g) * ((im > 0 ? v2 / im : 0) + (ii > 0 ? w2 / ii : 0));
+  };
+  double lost = 0;
+  if (damped && first) lost = damp();
+  p.vx[i] += h * im * p.fx[i]; p.vy[i] += h * im * p.fy[i]; p.vz[i] += h * im * p.fz[i];
+  p.wx[i] += h * ii * p.tx[i]; p.wy[i] += h * ii * p.ty[i]; p.wz[i] += h * ii * p.tz[i];
+  if (damped && !first) lost = damp();
+  return lost;
+}
+
+/// exp(φ/2) as a unit quaternion. For the small angles of a time step (|φ| < 0.02 rad) the
+/// series of cos(|φ|/2) and sin(|φ|/2)/|φ| in |φ|², cut after the |φ|⁸ term (next term below
+/// 1e-20), replace the square root and the sincos call; larger angles take the exact form.
+inline Quat rotation_quat(const Vec3& phi) {
+  const double a2 = dot(phi, phi);
+  if (!(a2 < 4e-4)) return quat_from_rotation_vector(phi);
+  const double h2 = 0.25 * a2;  // (|φ|/2)²
+  const double c = 1 + h2 * (-1.0 / 2 + h2 * (1.0 / 24 + h2 * (-1.0 / 720 + h2 * (1.0 / 40320))));
+  const double s =
+      0.5 * (1 + h2 * (-1.0 / 6 + h2 * (1.0 / 120 + h2 * (-1.0 / 5040 + h2 * (1.0 / 362880)))));
+  return {c, s * phi.x, s * phi.y, s * phi.z};
+}
+
+inline void drift_particle(ParticleStore& p, std::size_t i, double dt) {
+  p.px[i] += dt * p.vx[i];
+  p.py[i] += dt * p.vy[i];
+  p.pz[i] += dt * p.vz[i];
+  const Vec3 w{p.wx[i], p.wy[i], p.wz[i]};
+  if (w.x == 0 && w.y == 0 && w.z == 0) return;
+  // World-frame angular velocity: q ← exp(Δt ω) ⊗ q, renormalized against drift.
+  const Quat q = normalized(rotation_quat(dt * w) * p.orientation(i));
+  p.set_orientation(i, q);
+}
+
+}  // namespace
+
 double Simulation::kick(double factor) {
   // factor > 0: first half kick (damp, then kick); factor < 0 marks the second (kick, then damp).
   ParticleStore& p = model_.particles;
@@ -62,60 +116,37 @@ double Simulation::kick(double factor) {
   const bool first = factor > 0;
   return blocked_sum(p.size(), [&](std::size_t b0, std::size_t b1) {
     double lost = 0;
-    for (std::size_t i = b0; i < b1; ++i) {
-      const double im = p.inv_mass[i], ii = p.inv_inertia[i];
-      if (im == 0) {
-        p.vx[i] = p.vy[i] = p.vz[i] = 0;
-      }
-      if (ii == 0) {
-        p.wx[i] = p.wy[i] = p.wz[i] = 0;
-      }
-      if (im == 0 && ii == 0) continue;
-      // Exact decay v ← g v of the damping step; returns the kinetic energy it removed.
-      auto damp = [&]() {
-        const double v2 = p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i] + p.vz[i] * p.vz[i];
-        const double w2 = p.wx[i] * p.wx[i] + p.wy[i] * p.wy[i] + p.wz[i] * p.wz[i];
-        p.vx[i] *= g; p.vy[i] *= g; p.vz[i] *= g;
-        p.wx[i] *= g; p.wy[i] *= g; p.wz[i] *= g;
-        return 0.5 * (1 - g * g) * ((im > 0 ? v2 / im : 0) + (ii > 0 ? w2 / ii : 0));
-      };
-      if (c > 0 && first) lost += damp();
-      p.vx[i] += h * im * p.fx[i]; p.vy[i] += h * im * p.fy[i]; p.vz[i] += h * im * p.fz[i];
-      p.wx[i] += h * ii * p.tx[i]; p.wy[i] += h * ii * p.ty[i]; p.wz[i] += h * ii * p.tz[i];
-      if (c > 0 && !first) lost += damp();
-    }
+    for (std::size_t i = b0; i < b1; ++i) lost += half_kick(p, i, h, g, c > 0, first);
     return lost;
   });
 }
 
-void Simulation::drift() {
+double Simulation::kick_drift() {
+  // The first half kick and the drift in one sweep over the particle arrays (same arithmetic
+  // per particle as kick(+1) followed by drift(), so the same bits).
   ParticleStore& p = model_.particles;
-  const double dt = settings_.dt_s;
-  for_blocks(p.size(), [&](std::size_t b0, std::size_t b1) {
+  const double dt = settings_.dt_s, h = 0.5 * dt;
+  const double c = model_.material.damping_per_s;
+  const double g = std::exp(-c * h);
+  return blocked_sum(p.size(), [&](std::size_t b0, std::size_t b1) {
+    double lost = 0;
     for (std::size_t i = b0; i < b1; ++i) {
-      p.px[i] += dt * p.vx[i];
-      p.py[i] += dt * p.vy[i];
-      p.pz[i] += dt * p.vz[i];
-      const Vec3 w{p.wx[i], p.wy[i], p.wz[i]};
-      if (w.x == 0 && w.y == 0 && w.z == 0) continue;
-      // World-frame angular velocity: q ← exp(Δt ω) ⊗ q, renormalized against drift.
-      const Quat q = normalized(quat_from_rotation_vector(dt * w) * p.orientation(i));
-      p.set_orientation(i, q);
+      lost += half_kick(p, i, h, g, c > 0, true);
+      drift_particle(p, i, dt);
     }
+    return lost;
   });
 }
 
 void Simulation::compact_beams() {
   model_.beams.compact();
   adj_.build(model_.particles.size(), model_.beams);
-  beam_results_.resize(model_.beams.size());
   broken_since_compact_ = 0;
 }
 
 void Simulation::step() {
   if (!started_) start();
-  damping_dissipated_J_ += kick(+1);
-  drift();
+  damping_dissipated_J_ += kick_drift();
   time_s_ += settings_.dt_s;
   ++steps_;
   compute_forces();

@@ -1,9 +1,9 @@
 #pragma once
 // The time stepper: kick–drift–kick leapfrog (velocity Verlet) for translation and rotation,
 // with mass-proportional damping applied as an exact exponential decay in each half kick.
-// One step: kick ½ + drift → beam pass (forces, fracture) → gather per particle → contacts →
-// loads → kick ½. The Simulation borrows the Model; it owns the per-beam buffers, adjacency,
-// contacts and energy accounts.
+// One step: kick ½ + drift (one pass) → beam pass (forces, fracture, per-particle sums) →
+// contacts → loads → kick ½. The Simulation borrows the Model; it owns the adjacency, contacts
+// and energy accounts (no per-beam buffers).
 #include <cstdint>
 #include <memory>
 #include <vector>
@@ -50,13 +50,12 @@ class Simulation {
  private:
   void compute_forces();
   double kick(double factor);  // returns kinetic energy removed by damping in this half kick
-  void drift();
+  double kick_drift();  // first half kick and drift in one pass; returns damping loss
   void compact_beams();
 
   Model& model_;
   SimulationSettings settings_;
   Adjacency adj_;
-  BeamResults beam_results_;
   Contacts contacts_;
   std::vector<std::unique_ptr<Load>> loads_;
   double time_s_ = 0;

@@ -5,26 +5,57 @@
 namespace brisance {
 
 // Lists every beam, broken or not: the kernel skips broken ones and rebuilds after compact().
-void Adjacency::build(std::size_t n_particles, const BeamStore& beams) {
-  // Count → exclusive scan → fill; filling in beam order keeps each particle's list ascending.
-  offset.assign(n_particles + 1, 0u);
-  for (std::size_t b = 0; b < beams.size(); ++b) {
+void Adjacency::build(std::size_t n_particles, const BeamStore& beams, std::size_t block) {
+  assert(block > 0);
+  block_particles = block;
+  const std::size_t nb = beams.size();
+  // Count → exclusive scan → fill, by owner (i end); filling in beam order keeps each
+  // particle's list ascending.
+  first.assign(n_particles + 1, 0u);
+  bool sorted = true;
+  for (std::size_t b = 0; b < nb; ++b) {
     assert(beams.i[b] < n_particles && beams.j[b] < n_particles);
-    ++offset[beams.i[b] + 1];
-    ++offset[beams.j[b] + 1];
+    ++first[beams.i[b] + 1];
+    if (b > 0 && beams.i[b] < beams.i[b - 1]) sorted = false;
   }
-  for (std::size_t p = 0; p < n_particles; ++p) offset[p + 1] += offset[p];
-  beam.resize(offset[n_particles]);
-  is_i_end.resize(offset[n_particles]);
-  std::vector<std::uint32_t> next(offset.begin(), offset.end() - 1);
-  for (std::size_t b = 0; b < beams.size(); ++b) {
-    const std::uint32_t ki = next[beams.i[b]]++;
-    beam[ki] = static_cast<std::uint32_t>(b);
-    is_i_end[ki] = 1;
-    const std::uint32_t kj = next[beams.j[b]]++;
-    beam[kj] = static_cast<std::uint32_t>(b);
-    is_i_end[kj] = 0;
+  for (std::size_t p = 0; p < n_particles; ++p) first[p + 1] += first[p];
+  order.clear();
+  if (!sorted) {
+    order.resize(nb);
+    std::vector<std::uint32_t> next(first.begin(), first.end() - 1);
+    for (std::size_t b = 0; b < nb; ++b) order[next[beams.i[b]]++] = static_cast<std::uint32_t>(b);
   }
+  order.shrink_to_fit();
+  // Incoming beams per block of their j end, ascending beam id within a block.
+  const std::size_t n_blocks = (n_particles + block - 1) / block;
+  incoming_offset.assign(n_blocks + 1, 0u);
+  for (std::size_t b = 0; b < nb; ++b)
+    if (beams.i[b] / block != beams.j[b] / block) ++incoming_offset[beams.j[b] / block + 1];
+  for (std::size_t k = 0; k < n_blocks; ++k) incoming_offset[k + 1] += incoming_offset[k];
+  incoming.resize(incoming_offset[n_blocks]);
+  incoming.shrink_to_fit();
+  std::vector<std::uint32_t> next(incoming_offset.begin(), incoming_offset.end() - 1);
+  for (std::size_t b = 0; b < nb; ++b)
+    if (beams.i[b] / block != beams.j[b] / block)
+      incoming[next[beams.j[b] / block]++] = static_cast<std::uint32_t>(b);
+}
+
+bool Adjacency::bonded(const BeamStore& beams, std::uint32_t a, std::uint32_t b) const {
+  // A beam joining a and b is owned by whichever of them is its i end.
+  for (std::uint32_t x = first[a]; x < first[a + 1]; ++x) {
+    const std::uint32_t k = owned_beam(x);
+    if (beams.j[k] == b && beams.intact[k]) return true;
+  }
+  for (std::uint32_t x = first[b]; x < first[b + 1]; ++x) {
+    const std::uint32_t k = owned_beam(x);
+    if (beams.j[k] == a && beams.intact[k]) return true;
+  }
+  return false;
+}
+
+std::size_t Adjacency::bytes() const {
+  return sizeof(std::uint32_t) *
+         (first.capacity() + order.capacity() + incoming_offset.capacity() + incoming.capacity());
 }
 
 }  // namespace brisance

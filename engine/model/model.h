@@ -27,13 +27,34 @@ struct Model {
   Material material;
 };
 
-/// Particle → beam adjacency in CSR form, in a fixed order (beam index ascending), so gathering
-/// per-beam results per particle is race-free and gives the same sums for any thread count.
+/// Which beams each particle block handles, for a beam pass that stores no per-beam results.
+/// A beam is owned by its i end: the block holding i computes it once and adds its loads to i,
+/// and to j when j sits in the same block. A beam whose j end lies in another block ("incoming"
+/// there) is computed a second time by j's block, for j only. Every particle's sums thus come
+/// from one block, in a fixed order, for any thread count (no scatter across threads).
 struct Adjacency {
-  std::vector<std::uint32_t> offset;  ///< size n+1
-  std::vector<std::uint32_t> beam;    ///< beam index
-  std::vector<std::uint8_t> is_i_end;  ///< 1 if the particle is the beam's i end
-  void build(std::size_t n_particles, const BeamStore& beams);
+  static constexpr std::size_t kDefaultBlock = 4096;  ///< particles per block
+  std::size_t block_particles = kDefaultBlock;
+  /// Size n+1: particle q owns entries [first[q], first[q+1]) of the owner order.
+  std::vector<std::uint32_t> first;
+  /// Beam ids in owner order; empty when the store is already sorted by i (owner order is the
+  /// identity, as for every Morton-sorted scene), so sorted scenes pay nothing for it.
+  std::vector<std::uint32_t> order;
+  std::vector<std::uint32_t> incoming_offset;  ///< size blocks+1, into `incoming`
+  std::vector<std::uint32_t> incoming;         ///< per block: beams with j inside, i outside
+
+  void build(std::size_t n_particles, const BeamStore& beams,
+             std::size_t block_particles = kDefaultBlock);
+  std::size_t blocks() const { return incoming_offset.empty() ? 0 : incoming_offset.size() - 1; }
+  std::uint32_t owned_beam(std::uint32_t a) const { return order.empty() ? a : order[a]; }
+  std::size_t block_of(std::uint32_t particle) const { return particle / block_particles; }
+  /// True if an intact beam joins particles a and b.
+  bool bonded(const BeamStore& beams, std::uint32_t a, std::uint32_t b) const;
+  /// Bytes held (for the benchmarks' bytes per particle and the memory estimate).
+  std::size_t bytes() const;
+  /// Upper bound of bytes per beam and per particle of a sorted store (each beam incoming once).
+  static constexpr std::size_t max_bytes_per_beam() { return sizeof(std::uint32_t); }
+  static constexpr std::size_t bytes_per_particle() { return sizeof(std::uint32_t); }
 };
 
 }  // namespace brisance

@@ -77,24 +77,42 @@ TEST(BeamStore, CompactDropsBrokenBeamsInOrder) {
   EXPECT_EQ(b.compact(), 0u);
 }
 
-TEST(Adjacency, ListsEachParticlesBeamsInAscendingOrder) {
+TEST(Adjacency, GroupsBeamsByOwnerAndListsIncomingBeamsPerBlock) {
   BeamStore b;
   b.add(0, 1, 1, {1, 0, 0});
   b.add(1, 2, 1, {1, 0, 0});
   b.add(0, 2, 1, {1, 0, 0});
   b.add(2, 4, 1, {1, 0, 0});
   Adjacency adj;
-  adj.build(5, b);
-  ASSERT_EQ(adj.offset.size(), 6u);
-  EXPECT_EQ(adj.offset, (std::vector<std::uint32_t>{0, 2, 4, 7, 7, 8}));
-  EXPECT_EQ(adj.beam, (std::vector<std::uint32_t>{0, 2, 0, 1, 1, 2, 3, 3}));
-  EXPECT_EQ(adj.is_i_end, (std::vector<std::uint8_t>{1, 1, 0, 1, 0, 0, 1, 0}));
-  // Each beam appears once at each end.
+  adj.build(5, b, 2);  // blocks {0, 1}, {2, 3}, {4}
+  // Not sorted by i (beam 2 has i = 0 after beam 1's i = 1): an explicit owner order.
+  EXPECT_EQ(adj.first, (std::vector<std::uint32_t>{0, 2, 3, 4, 4, 4}));
+  EXPECT_EQ(adj.order, (std::vector<std::uint32_t>{0, 2, 1, 3}));
+  ASSERT_EQ(adj.blocks(), 3u);
+  EXPECT_EQ(adj.incoming_offset, (std::vector<std::uint32_t>{0, 0, 2, 3}));
+  EXPECT_EQ(adj.incoming, (std::vector<std::uint32_t>{1, 2, 3}));
   for (std::size_t p = 0; p < 5; ++p)
-    for (std::uint32_t k = adj.offset[p]; k < adj.offset[p + 1]; ++k) {
-      const std::uint32_t beam = adj.beam[k];
-      EXPECT_EQ(adj.is_i_end[k] ? b.i[beam] : b.j[beam], p);
-    }
+    for (std::uint32_t a = adj.first[p]; a < adj.first[p + 1]; ++a)
+      EXPECT_EQ(b.i[adj.owned_beam(a)], p);
+  EXPECT_TRUE(adj.bonded(b, 2, 0));
+  EXPECT_TRUE(adj.bonded(b, 4, 2));
+  EXPECT_FALSE(adj.bonded(b, 0, 4));
+  b.intact[3] = 0;
+  EXPECT_FALSE(adj.bonded(b, 2, 4));
+}
+
+TEST(Adjacency, SortedStoreNeedsNoOwnerOrder) {
+  BeamStore b;
+  b.add(0, 1, 1, {1, 0, 0});
+  b.add(1, 2, 1, {1, 0, 0});
+  b.add(0, 2, 1, {1, 0, 0});
+  b.sort_by_ends();
+  Adjacency adj;
+  adj.build(3, b);
+  EXPECT_TRUE(adj.order.empty());
+  EXPECT_EQ(adj.first, (std::vector<std::uint32_t>{0, 2, 3, 3}));
+  EXPECT_TRUE(adj.incoming.empty());  // one block holds everything
+  EXPECT_EQ(adj.owned_beam(1), 1u);
 }
 
 }  // namespace

@@ -1,0 +1,116 @@
+#include "engine/kernel/beam_chunk.h"
+
+#include <cmath>
+#include <limits>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
+#include "engine/kernel/beam_forces.h"
+
+namespace brisance {
+
+namespace {
+struct ChordLanes {
+  double dx[kBeamChunk], dy[kBeamChunk], dz[kBeamChunk];
+  double root[kBeamChunk];  ///< d·d, then √(d·d)
+};
+}  // namespace
+
+BeamChunkInput::BeamChunkInput(const Model& m, bool allow)
+    : px(m.particles.px.data()),
+      py(m.particles.py.data()),
+      pz(m.particles.pz.data()),
+      qw(m.particles.qw.data()),
+      qx(m.particles.qx.data()),
+      qy(m.particles.qy.data()),
+      qz(m.particles.qz.data()),
+      bi(m.beams.i.data()),
+      bj(m.beams.j.data()),
+      rest_length(m.beams.rest_length.data()),
+      ax(m.beams.ax.data()),
+      ay(m.beams.ay.data()),
+      az(m.beams.az.data()),
+      stiffness_factor(m.beams.stiffness_factor.data()),
+      intact(m.beams.intact.data()),
+      EA(m.section.E_Pa * m.section.area()),
+      EI(m.section.E_Pa * m.section.I()),
+      GIc(m.section.G_Pa * m.section.Ic()),
+      bending_factor(m.material.bending_factor),
+      // An infinite threshold never breaks: no flag to branch on in the loop.
+      eps_crit(allow ? m.material.strain_threshold : std::numeric_limits<double>::infinity()) {}
+
+namespace {
+
+/// Chord of lane c's beam k, and its squared length.
+[[gnu::always_inline]] inline void chord(const BeamChunkInput& in, std::size_t k, int c,
+                                         ChordLanes& ch) {
+  const std::uint32_t i = in.bi[k], j = in.bj[k];
+  ch.dx[c] = in.px[j] - in.px[i];
+  ch.dy[c] = in.py[j] - in.py[i];
+  ch.dz[c] = in.pz[j] - in.pz[i];
+  ch.root[c] = ch.dx[c] * ch.dx[c] + ch.dy[c] * ch.dy[c] + ch.dz[c] * ch.dz[c];
+}
+
+[[gnu::always_inline]] inline void lane(const BeamChunkInput& in, std::size_t k, int c,
+                                        const ChordLanes& ch, BeamChunk& out) {
+  const std::uint32_t i = in.bi[k], j = in.bj[k];
+  const BeamDeformation d = beam_deformation_from_root(
+      Vec3{ch.dx[c], ch.dy[c], ch.dz[c]}, ch.root[c], Quat{in.qw[i], in.qx[i], in.qy[i], in.qz[i]},
+      Quat{in.qw[j], in.qx[j], in.qy[j], in.qz[j]}, Vec3{in.ax[k], in.ay[k], in.az[k]});
+  const double L0 = in.rest_length[k];
+  const double f = in.stiffness_factor[k] / L0;
+  const BeamLoads l = beam_loads(d, L0, {f * in.EA, f * in.EI, f * in.GIc});
+  const bool intact = in.intact[k] != 0;
+  const bool brk = breaks(d, L0, in.bending_factor, in.eps_crit);
+  out.fx[c] = l.force_i.x;
+  out.fy[c] = l.force_i.y;
+  out.fz[c] = l.force_i.z;
+  out.tix[c] = l.torque_i.x;
+  out.tiy[c] = l.torque_i.y;
+  out.tiz[c] = l.torque_i.z;
+  out.tjx[c] = l.torque_j.x;
+  out.tjy[c] = l.torque_j.y;
+  out.tjz[c] = l.torque_j.z;
+  // 0 / 1 / 2 as arithmetic, not a branch: a branch would guard the fracture test's division,
+  // which may trap, and that blocks if-conversion (and so vectorization).
+  out.state[c] = static_cast<std::int32_t>(intact) * (1 + static_cast<std::int32_t>(brk));
+}
+
+/// In-place square roots of lanes [0, count): the packed instruction is correctly rounded, so
+/// it gives the bits of std::sqrt.
+[[gnu::always_inline]] inline void square_roots(double* x, int count) {
+#if defined(__SSE2__)
+  int c = 0;
+  for (; c + 2 <= count; c += 2) _mm_storeu_pd(x + c, _mm_sqrt_pd(_mm_loadu_pd(x + c)));
+  if (c < count) x[c] = _mm_cvtsd_f64(_mm_sqrt_sd(_mm_setzero_pd(), _mm_set_sd(x[c])));
+#else
+  for (int c = 0; c < count; ++c) x[c] = std::sqrt(x[c]);
+#endif
+}
+
+template <class BeamId>
+[[gnu::always_inline]] inline void chunk(const BeamChunkInput& in, BeamId id, int count,
+                                         BeamChunk& out) {
+  ChordLanes ch;
+#pragma omp simd
+  for (int c = 0; c < count; ++c) chord(in, id(c), c, ch);
+  square_roots(ch.root, count);
+#pragma omp simd
+  for (int c = 0; c < count; ++c) lane(in, id(c), c, ch, out);
+}
+
+}  // namespace
+
+// AVX2 without FMA (so no contraction: the same bits as the portable clone), picked at load
+// time on machines that have it; the default clone runs anywhere.
+__attribute__((target_clones("avx2", "default"))) void compute_beam_chunk(
+    const BeamChunkInput& in, const std::uint32_t* ids, std::size_t k0, int count,
+    BeamChunk& out) {
+  if (ids)
+    chunk(in, [ids](int c) -> std::size_t { return ids[c]; }, count, out);
+  else
+    chunk(in, [k0](int c) -> std::size_t { return k0 + c; }, count, out);
+}
+
+}  // namespace brisance
