@@ -3,8 +3,10 @@
 # fines exponent alpha compared with 5/3, through the CLI.
 #   bench/speed_accuracy/crack_resolution_sweep.sh [BUILD_DIR]      (default: build)
 # Settings (environment): DIAMETERS_MM (default "0.2 0.15 0.1 0.08"; the last is ~60k particles
-# in the 3 mm cube), REPLICAS (1), SIZE_MM (3), T_END_US (10), THREADS (2), OUT (default
-# crack_resolution.csv here). Rows are appended in the order run; a failed run is skipped.
+# in the 3 mm cube), REPLICAS (1), SIZE_MM (3), T_END_US (10), THREADS (2), BRISANCE (the CLI,
+# default BUILD_DIR/engine/brisance), OUT (default crack_resolution.csv here). Rows are written
+# in the order run; a failed run is reported on stderr and skipped. An FSD with too few sizes
+# to fit (0.2 and 0.15 mm at 3 mm) leaves the alpha/s_f fields empty.
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 root=$(cd "$here/../.." && pwd)
