@@ -68,10 +68,25 @@ TEST(BeamPass, MatchesPerBeamResultsGatheredPerParticle) {
     }
     EXPECT_EQ(sa.newly_broken, sb.newly_broken);
     EXPECT_DOUBLE_EQ(sa.broken_energy_J, sb.broken_energy_J);
-    // Same loads per beam and the same summation order: the same numbers.
+    // Same loads per beam and the same summation order: the same numbers (to rounding when
+    // the build contracts multiply–adds into FMAs, which scalar and vector code may do
+    // differently, e.g. BRISANCE_NATIVE on an FMA machine).
     const Sums x = sums(a), y = sums(b);
+#if defined(__FMA__)
+    ASSERT_EQ(x.f.size(), y.f.size());
+    double f_scale = 0, t_scale = 0;
+    for (std::size_t k = 0; k < y.f.size(); ++k) {
+      f_scale = std::max(f_scale, std::abs(y.f[k]));
+      t_scale = std::max(t_scale, std::abs(y.t[k]));
+    }
+    for (std::size_t k = 0; k < x.f.size(); ++k) {
+      EXPECT_NEAR(x.f[k], y.f[k], 1e-9 * f_scale);
+      EXPECT_NEAR(x.t[k], y.t[k], 1e-9 * t_scale);
+    }
+#else
     EXPECT_EQ(x.f, y.f);
     EXPECT_EQ(x.t, y.t);
+#endif
     EXPECT_EQ(x.tag, y.tag);
     EXPECT_EQ(x.intact, y.intact);
   }
