@@ -99,10 +99,17 @@ nlohmann::json BandAccumulator::to_json() const {
 std::optional<BandAccumulator> bands_for_job(const nlohmann::json& job) {
   const nlohmann::json& scene = job["scene"];
   if (scene["kind"] != "cylinder") return std::nullopt;
+  const double inner_mm = 0.5 * scene["hole_diameter_mm"].get<double>();
+  const double outer_mm = 0.5 * scene["diameter_mm"].get<double>();
   std::vector<double> edges;
-  for (const auto& e : job["analysis"]["bands_mm"]) edges.push_back(e.get<double>());
-  return BandAccumulator(0.5 * scene["hole_diameter_mm"].get<double>(), std::move(edges),
-                         0.5 * scene["diameter_mm"].get<double>());
+  if (job["analysis"].contains("bands_mm")) {
+    for (const auto& e : job["analysis"]["bands_mm"]) edges.push_back(e.get<double>());
+  } else {
+    // The thesis's bands, as far as they fit: a default must not refuse a smaller cylinder.
+    for (double e : kDefaultBandEdges_mm)
+      if (e > inner_mm && e < outer_mm) edges.push_back(e);
+  }
+  return BandAccumulator(inner_mm, std::move(edges), outer_mm);
 }
 
 void add_packing(BandAccumulator& bands, const std::vector<double>& distance0_m,

@@ -59,9 +59,13 @@ class BandAccumulator {
   std::vector<std::uint64_t> particles_;
 };
 
+/// Band radii when analysis.bands_mm is absent (Paper III Fig. 15), mm.
+inline constexpr double kDefaultBandEdges_mm[] = {30.0, 50.0};
+
 /// What a validated job asks for: a cylinder scene gets bands at analysis.bands_mm between the
-/// hole radius and the cylinder radius (InputError at /analysis/bands_mm/k for a radius outside
-/// them); any other scene none (the field is ignored there).
+/// hole radius and the cylinder radius (InputError at /analysis/bands_mm/k for a given radius
+/// outside them), or, when the field is absent, at the default radii that lie inside the
+/// cylinder; any other scene none (the field is ignored there).
 std::optional<BandAccumulator> bands_for_job(const nlohmann::json& validated_job);
 
 /// One packing's outcome into `bands`: `distance0_m` from axial_distances_m() of the Model as

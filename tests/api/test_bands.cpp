@@ -158,6 +158,13 @@ TEST(Bands, OnlyCylindersAndOnlyRadiiInsideThem) {
     EXPECT_EQ(e.pointer(), "/analysis/bands_mm/1");
     EXPECT_NE(std::string(e.what()).find("15"), std::string::npos) << e.what();
   }
+  // Absent, the default radii 30 and 50 mm are kept only where they fit: none in R = 15 mm.
+  json defaulted = small_cylinder();
+  defaulted["analysis"].erase("bands_mm");
+  const json one = run_job(defaulted, {});
+  ASSERT_EQ(one["bands"]["layers"].size(), 1u);
+  EXPECT_EQ(one["bands"]["edges_mm"], json::array());
+  EXPECT_DOUBLE_EQ(one["bands"]["layers"][0]["r_outer_mm"].get<double>(), 15.0);
   json box = {{"scene", {{"kind", "box"}, {"size_mm", {4, 4, 4}}, {"particle_diameter_mm", 1}}},
               {"run", {{"t_end_us", 0.5}}},
               {"analysis", {{"fit", "none"}}}};

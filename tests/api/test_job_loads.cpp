@@ -154,6 +154,35 @@ TEST(JobLoads, InflationAndGrindingRunAndDoWork) {
   }
 }
 
+// The shipped inflation and grinding examples shrunk to seconds (Ø24×12 mm, 2 mm particles,
+// 30 µs): both loads must break the specimen into fragments, not merely do work on it.
+TEST(JobLoads, TinyInflationAndGrindingJobsFracture) {
+  for (const char* kind : {"inflation", "grinding"}) {
+    std::ifstream in(std::string(BRISANCE_SOURCE_DIR) + "/examples/" + kind + ".json");
+    json job = json::parse(in);
+    job["scene"]["diameter_mm"] = 24;
+    job["scene"]["length_mm"] = 12;
+    job["scene"]["hole_diameter_mm"] = 4;
+    job["scene"]["particle_diameter_mm"] = 2;
+    job["analysis"]["fit"] = "none";
+    // Quasi-statically the body force breaks beams once rho·a·R ≈ E·strain_threshold: a 12 mm
+    // radius needs 3x the acceleration of the example's 35 mm, and 30 µs are short: rates 50x.
+    for (const char* rate :
+         {"inflation_rate_N_per_kg_s", "axial_rate_N_per_kg_s", "tangential_rate_N_per_kg_s"})
+      if (job["load"].contains(rate)) job["load"][rate] = 1e11;
+    job["run"]["t_end_us"] = 30;
+    const json result = run_job(job, {});
+    EXPECT_EQ(result["status"], "succeeded") << kind;
+    EXPECT_GT(result["broken_beams"].get<std::uint64_t>(), 0u) << kind;
+    EXPECT_GT(result["fragments"]["count"].get<std::uint64_t>(), 10u) << kind;
+    EXPECT_LT(result["fragments"]["largest_mass_fraction"].get<double>(), 0.9) << kind;
+    std::printf("[tiny %s] %llu particles, %llu fragments, largest %.3f\n", kind,
+                static_cast<unsigned long long>(result["fragments"]["particles"].get<std::uint64_t>()),
+                static_cast<unsigned long long>(result["fragments"]["count"].get<std::uint64_t>()),
+                result["fragments"]["largest_mass_fraction"].get<double>());
+  }
+}
+
 TEST(JobLoads, InflationOnABoxIsRefused) {
   json job = {{"scene", {{"kind", "box"}}}, {"load", {{"kind", "inflation"}}}};
   try {

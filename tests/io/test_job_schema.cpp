@@ -86,7 +86,10 @@ void expect_documented(const json& schema, const std::string& where) {
   for (auto it = schema["properties"].begin(); it != schema["properties"].end(); ++it) {
     const std::string path = where + "/" + it.key();
     EXPECT_TRUE(it->contains("description")) << path;
-    const bool optional_window = it.key() == "fine_mm" || it.key() == "inter_mm";
+    // Optional by design: the analysis windows, and the band radii whose default depends on the
+    // cylinder (engine/api/bands.h).
+    const bool optional_window =
+        it.key() == "fine_mm" || it.key() == "inter_mm" || it.key() == "bands_mm";
     EXPECT_TRUE(it->contains("default") || optional_window) << path;
     expect_documented(*it, path);
   }
@@ -149,6 +152,14 @@ TEST(JobSchema, ArrayItemOutOfRangeHasItsIndex) {
   const InputError e = rejected({{"scene", {{"size_mm", {3, -1, 3}}}}});
   EXPECT_EQ(e.pointer(), "/scene/size_mm/1");
   EXPECT_NE(message(e).find("scene.size_mm[1]"), std::string::npos) << message(e);
+}
+
+TEST(JobSchema, BandRadiiAreOptionalNumbers) {
+  EXPECT_FALSE(validate_job(json::object())["analysis"].contains("bands_mm"));
+  EXPECT_EQ(validate_job({{"analysis", {{"bands_mm", {30, 50}}}}})["analysis"]["bands_mm"],
+            json::parse("[30.0, 50.0]"));
+  EXPECT_EQ(rejected({{"analysis", {{"bands_mm", {30, -5}}}}}).pointer(), "/analysis/bands_mm/1");
+  EXPECT_EQ(rejected({{"analysis", {{"bands_mm", 30}}}}).pointer(), "/analysis/bands_mm");
 }
 
 TEST(JobSchema, WrongTypeNamesExpectedType) {
