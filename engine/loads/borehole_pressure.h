@@ -20,6 +20,9 @@
 //    (Paper I: "drives all the particles outwards") pushes every particle radially with
 //    P_post × its cross-section πr², timed by its height clamped to the charge; scope
 //    borehole_wall applies P_post as a wall pressure on the wall particles only.
+//    The all_particles push gives each particle the acceleration 3·P_post/(4ρr), ∝ 1/diameter:
+//    post_fraction is tied to the resolution it was calibrated at (the lab cylinder at 3 mm and
+//    85 MPa: 0.009 / 0.010 / 0.012 → largest fragment 0.81 / 0.55 / 0.19; see the example).
 // Work is integrated per loaded particle with the trapezoidal rule (WorkMeter). Each step costs
 // O(loaded particles) and nothing once every window has closed.
 #include <cstdint>
