@@ -431,6 +431,11 @@ void check_cross_fields(const json& job) {
     throw InputError("/load/kind", "load.kind = \"" + load_kind +
                                        "\" acts about the cylinder axis and needs scene.kind = "
                                        "\"cylinder\"; got scene.kind = " + scene["kind"].dump());
+  // Refused here rather than in the load factory, so a bad job fails before the packing is built.
+  if (load_kind == "crack_pressure" && scene["kind"] != "crack_cube")
+    throw InputError("/load/kind", "load.kind = \"crack_pressure\" loads the flanks of the crack "
+                                   "cut by scene.kind = \"crack_cube\"; got scene.kind = " +
+                                       scene["kind"].dump());
   if (scene["quiet_mantle"].get<bool>() && !has_mantle)
     throw InputError("/scene/quiet_mantle",
                      "scene.quiet_mantle = true needs a mantle: scene.kind = \"cylinder\" or \"disk\"; got "

@@ -249,6 +249,7 @@ TEST(CrackCubeJob, CrackPressureOnAPlainBoxIsRefused) {
   job["scene"]["kind"] = "box";
   job["scene"]["size_mm"] = 0.4;
   job["run"]["t_end_us"] = 0.01;
+  expect_refused(job, "/load/kind");  // by validation alone, before any packing is built
   try {
     run_job(job, {});
     FAIL() << "accepted";
