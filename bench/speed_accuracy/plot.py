@@ -50,10 +50,12 @@ def plot_crack(rows, folder):
     aerr = [num(r, "alpha_err") for r in rows]
     sf = [num(r, "s_f") for r in rows]
     sferr = [num(r, "s_f_err") for r in rows]
-    ax[0].errorbar(wall, err, yerr=aerr, fmt="o-", capsize=3)
+    # matplotlib refuses an error column with no finite value (fits without standard errors).
+    finite = lambda v: v if any(not math.isnan(x) for x in v) else None
+    ax[0].errorbar(wall, err, yerr=finite(aerr), fmt="o-", capsize=3)
     ax[0].set(xscale="log", xlabel="wall time [s]", ylabel="|α − 5/3| (fines exponent)",
               title="(a) crack cube: fines exponent vs cost")
-    ax[1].errorbar(wall, sf, yerr=sferr, fmt="s-", capsize=3, color="C1")
+    ax[1].errorbar(wall, sf, yerr=finite(sferr), fmt="s-", capsize=3, color="C1")
     ax[1].set(xscale="log", xlabel="wall time [s]", ylabel="s_f [particles]",
               title="(a) crack cube: fines cut-off s_f vs cost")
     for r, x, y0, y1 in zip(rows, wall, err, sf):
