@@ -110,17 +110,23 @@ std::string mm(double m) {
 }  // namespace
 
 nlohmann::json SceneSummary::to_json() const {
-  return {{"particles", particles},
-          {"beams", beams},
-          {"weak_beams", weak_beams},
-          {"free_surface_particles", free_surface_particles},
-          {"packing", packing},
-          {"packing_fraction", packing_fraction},
-          {"packing_fraction_global", packing_fraction_global},
-          {"beams_per_particle", beams_per_particle},
-          {"d_min_m", d_min_m},
-          {"d_max_m", d_max_m},
-          {"volume_m3", volume_m3}};
+  nlohmann::json j = {{"particles", particles},
+                      {"beams", beams},
+                      {"weak_beams", weak_beams},
+                      {"free_surface_particles", free_surface_particles},
+                      {"packing", packing},
+                      {"packing_fraction", packing_fraction},
+                      {"packing_fraction_global", packing_fraction_global},
+                      {"beams_per_particle", beams_per_particle},
+                      {"d_min_m", d_min_m},
+                      {"d_max_m", d_max_m},
+                      {"volume_m3", volume_m3}};
+  if (has_crack)
+    j["crack"] = {{"beams_removed", crack_beams_removed},
+                  {"upper_flank_particles", crack_upper_flank_particles},
+                  {"lower_flank_particles", crack_lower_flank_particles},
+                  {"area_m2", crack_area_m2}};
+  return j;
 }
 
 SceneEstimate estimate_scene(const nlohmann::json& scene) { return estimate(parse_scene(scene)); }
@@ -162,7 +168,8 @@ Model build_scene(const nlohmann::json& scene, const Material& material, std::ui
   add_bonds(model.particles, spec.bond_tolerance, model.beams);
   morton_sort(model);
   // Cut before the weak beams are drawn, so weak_fraction is a fraction of the beams that stay.
-  if (spec.crack) cut_crack(model, *spec.crack);
+  CrackCutSummary cut;
+  if (spec.crack) cut = cut_crack(model, *spec.crack);
   const std::size_t weak =
       choose_weak_beams(model.beams, material.weak_fraction, material.weak_stiffness_factor, seed);
   const std::size_t tagged = tag_free_surface(model, spec.domain, spec.d_max_m());
@@ -186,6 +193,13 @@ Model build_scene(const nlohmann::json& scene, const Material& material, std::ui
     s.d_max_m = spec.d_max_m();
     s.volume_m3 = spec.domain.volume_m3();
     s.packing = spec.packing_name();
+    if (spec.crack) {
+      s.has_crack = true;
+      s.crack_beams_removed = cut.beams_removed;
+      s.crack_upper_flank_particles = cut.upper_flank;
+      s.crack_lower_flank_particles = cut.lower_flank;
+      s.crack_area_m2 = spec.crack->area_m2();
+    }
   }
   return model;
 }

@@ -20,6 +20,11 @@ struct SceneSummary {
   double beams_per_particle = 0;  ///< mean beams per particle (coordination), 2·beams/particles
   double d_min_m = 0, d_max_m = 0, volume_m3 = 0;
   std::string packing;  ///< "fcc" | "random"
+  /// Crack cube only: what the crack cut did (to_json writes "crack" only when has_crack).
+  bool has_crack = false;
+  std::size_t crack_beams_removed = 0;
+  std::size_t crack_upper_flank_particles = 0, crack_lower_flank_particles = 0;
+  double crack_area_m2 = 0;
   nlohmann::json to_json() const;
 };
 

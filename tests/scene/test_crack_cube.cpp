@@ -75,6 +75,28 @@ TEST(CrackCube, CutRemovesExactlyTheBeamsAcrossTheCrack) {
     EXPECT_FALSE(b.crack.cuts(p.position(b.cracked.beams.i[k]), p.position(b.cracked.beams.j[k])));
 }
 
+TEST(CrackCube, SummaryReportsTheCut) {
+  const json scene = crack_scene();
+  SceneSummary summary;
+  const Model cracked = build_scene(scene, Material{}, 7, &summary);
+  const Model box = build_scene(same_box(scene), Material{}, 7);
+  const json j = summary.to_json();
+  ASSERT_TRUE(j.contains("crack")) << j.dump();
+  EXPECT_EQ(j["crack"]["beams_removed"].get<std::size_t>(), box.beams.size() - cracked.beams.size());
+  std::size_t upper = 0, lower = 0;
+  for (std::size_t i = 0; i < cracked.particles.size(); ++i) {
+    upper += cracked.particles.region[i] == crack_region::upper_flank;
+    lower += cracked.particles.region[i] == crack_region::lower_flank;
+  }
+  EXPECT_EQ(j["crack"]["upper_flank_particles"].get<std::size_t>(), upper);
+  EXPECT_EQ(j["crack"]["lower_flank_particles"].get<std::size_t>(), lower);
+  EXPECT_GT(upper, 0u);
+  EXPECT_NEAR(j["crack"]["area_m2"].get<double>(), parse_scene(scene).crack->area_m2(), 1e-18);
+  SceneSummary plain;
+  build_scene(same_box(scene), Material{}, 7, &plain);
+  EXPECT_FALSE(plain.to_json().contains("crack"));
+}
+
 TEST(CrackCube, FlanksLieOnTheirSidesOfThePlaneAndAreFreeSurface) {
   const Built b(crack_scene());
   const ParticleStore& p = b.cracked.particles;
