@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "engine/kernel/beam_forces.h"
+#include "engine/loads/quiet_boundary.h"
 
 namespace brisance {
 
@@ -26,16 +26,7 @@ void PlanarConstraint::apply(double, ParticleStore& p) {
 }
 
 double in_plane_p_wave_speed_m_s(const Model& m) {
-  double sum = 0, mass = 0;
-  for (std::size_t b = 0; b < m.beams.size(); ++b) {
-    if (!m.beams.intact[b]) continue;
-    const double L = m.beams.rest_length[b];
-    const BeamStiffness k = beam_stiffness(m.section, L, m.beams.stiffness_factor[b]);
-    const double kn = k.axial, kt = 12 * k.bending / (L * L);
-    sum += L * L * (3 * kn / 8 + kt / 8);
-  }
-  for (std::size_t i = 0; i < m.particles.size(); ++i) mass += m.particles.mass(i);
-  return mass > 0 ? std::sqrt(sum / mass) : 0.0;
+  return affine_p_wave_speed_m_s(m, [](double kn, double kt) { return 3 * kn / 8 + kt / 8; });
 }
 
 }  // namespace brisance

@@ -100,13 +100,16 @@ void QuietBoundary::apply(double, ParticleStore& p) {
 }
 
 double lattice_p_wave_speed_m_s(const Model& m) {
+  return affine_p_wave_speed_m_s(m, [](double kn, double kt) { return kn / 5 + 2 * kt / 15; });
+}
+
+double affine_p_wave_speed_m_s(const Model& m, double (*weigh)(double kn, double kt)) {
   double sum = 0, mass = 0;
   for (std::size_t b = 0; b < m.beams.size(); ++b) {
     if (!m.beams.intact[b]) continue;
     const double L = m.beams.rest_length[b];
     const BeamStiffness k = beam_stiffness(m.section, L, m.beams.stiffness_factor[b]);
-    const double kn = k.axial, kt = 12 * k.bending / (L * L);
-    sum += L * L * (kn / 5 + 2 * kt / 15);
+    sum += L * L * weigh(k.axial, 12 * k.bending / (L * L));
   }
   for (std::size_t i = 0; i < m.particles.size(); ++i) mass += m.particles.mass(i);
   return mass > 0 ? std::sqrt(sum / mass) : 0.0;

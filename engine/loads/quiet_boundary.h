@@ -74,4 +74,8 @@ class QuietBoundary : public Load {
 /// Random packings relax non-affinely and are somewhat slower.
 double lattice_p_wave_speed_m_s(const Model& m);
 
+/// The sum behind both lattice speeds: c_p² = Σ_b L0² · weigh(k_n, k_t) / Σ m over the intact
+/// beams, `weigh` being the network's angular average (3D above, 2D in planar_constraint.h).
+double affine_p_wave_speed_m_s(const Model& m, double (*weigh)(double kn, double kt));
+
 }  // namespace brisance

@@ -50,6 +50,16 @@ void check_range(const std::string& key, double v, double lo, double hi, bool op
   }
 }
 
+/// Cylinder and disk: the coaxial hole must fit inside the diameter (both mm).
+void check_hole(double hole, double diameter) {
+  if (!(hole >= 0.0 && hole < diameter)) {
+    throw InputError(pointer("hole_diameter_mm"),
+                     "scene.hole_diameter_mm = " + fmt(hole) +
+                         " mm is out of range; allowed 0 <= hole_diameter_mm < diameter_mm = " +
+                         fmt(diameter) + " mm");
+  }
+}
+
 }  // namespace
 
 double SceneSpec::d_min_m() const {
@@ -106,12 +116,7 @@ SceneSpec parse_scene(const nlohmann::json& scene) {
     const double hole = number(scene, "hole_diameter_mm");
     check_range("diameter_mm", diameter, 0.0, 1e4, true, " mm");
     check_range("length_mm", length, 0.0, 1e4, true, " mm");
-    if (!(hole >= 0.0 && hole < diameter)) {
-      throw InputError(pointer("hole_diameter_mm"),
-                       "scene.hole_diameter_mm = " + fmt(hole) +
-                           " mm is out of range; allowed 0 <= hole_diameter_mm < diameter_mm = " +
-                           fmt(diameter) + " mm");
-    }
+    check_hole(hole, diameter);
     s.domain.radius_m = 0.5 * diameter * kMm;
     s.domain.length_m = length * kMm;
     s.domain.hole_radius_m = 0.5 * hole * kMm;
@@ -121,12 +126,7 @@ SceneSpec parse_scene(const nlohmann::json& scene) {
     const double diameter = number(scene, "diameter_mm");
     const double hole = number(scene, "hole_diameter_mm");
     check_range("diameter_mm", diameter, 0.0, 1e4, true, " mm");
-    if (!(hole >= 0.0 && hole < diameter)) {
-      throw InputError(pointer("hole_diameter_mm"),
-                       "scene.hole_diameter_mm = " + fmt(hole) +
-                           " mm is out of range; allowed 0 <= hole_diameter_mm < diameter_mm = " +
-                           fmt(diameter) + " mm");
-    }
+    check_hole(hole, diameter);
     s.domain.radius_m = 0.5 * diameter * kMm;
     s.domain.hole_radius_m = 0.5 * hole * kMm;
   } else {
