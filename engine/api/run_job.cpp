@@ -29,22 +29,6 @@ namespace {
 using json = nlohmann::json;
 using clock_type = std::chrono::steady_clock;
 
-Material material_from(const json& m) {
-  Material out;
-  out.E_Pa = m["E_GPa"].get<double>() * 1e9;
-  out.nu = m["nu"].get<double>();
-  out.density_kg_m3 = m["density_kg_m3"].get<double>();
-  out.strain_threshold = m["strain_threshold"].get<double>();
-  out.bending_factor = m["bending_factor"].get<double>();
-  out.weak_fraction = m["weak_fraction"].get<double>();
-  out.weak_stiffness_factor = m["weak_stiffness_factor"].get<double>();
-  out.restitution = m["restitution"].get<double>();
-  out.friction = m["friction"].get<double>();
-  out.damping_per_s = m["damping_per_us"].get<double>() * 1e6;
-  out.contact_stiffness_factor = m["contact_stiffness_factor"].get<double>();
-  return out;
-}
-
 analysis::FitOptions fit_options_from(const json& a) {
   analysis::FitOptions o;
   o.law = a["fit"].get<std::string>();
@@ -103,12 +87,28 @@ struct ReplicaOutcome {
 
 }  // namespace
 
+Material material_from_job(const json& m) {
+  Material out;
+  out.E_Pa = m["E_GPa"].get<double>() * 1e9;
+  out.nu = m["nu"].get<double>();
+  out.density_kg_m3 = m["density_kg_m3"].get<double>();
+  out.strain_threshold = m["strain_threshold"].get<double>();
+  out.bending_factor = m["bending_factor"].get<double>();
+  out.weak_fraction = m["weak_fraction"].get<double>();
+  out.weak_stiffness_factor = m["weak_stiffness_factor"].get<double>();
+  out.restitution = m["restitution"].get<double>();
+  out.friction = m["friction"].get<double>();
+  out.damping_per_s = m["damping_per_us"].get<double>() * 1e6;
+  out.contact_stiffness_factor = m["contact_stiffness_factor"].get<double>();
+  return out;
+}
+
 json run_job(const json& job_in, const RunControl& control) {
   const json job = validate_job(job_in);
   check_memory(job);
   if (control.threads > 0) omp_set_num_threads(control.threads);
   const int threads = control.threads > 0 ? control.threads : omp_get_max_threads();
-  const Material material = material_from(job["material"]);
+  const Material material = material_from_job(job["material"]);
   const json& run = job["run"];
   const double t_end_s = run["t_end_us"].get<double>() * 1e-6;
   const double dt_safety = run["dt_safety"].get<double>();

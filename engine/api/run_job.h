@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "engine/common/error.h"
+#include "engine/model/model.h"
 
 namespace brisance {
 
@@ -49,6 +50,9 @@ class RunCancelled : public RunFailure {
  public:
   using RunFailure::RunFailure;
 };
+
+/// The validated job's "material" object (GPa, 1/µs) as the engine's SI Material.
+Material material_from_job(const nlohmann::json& material);
 
 /// Validates `job` (schemas/job.schema.json), fills defaults, builds the scene, runs it and
 /// returns the result document (schemas/result.schema.json). Throws InputError for a bad job

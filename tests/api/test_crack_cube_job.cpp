@@ -40,21 +40,7 @@ json small_cube() {
   return job;
 }
 
-Material material_of(const json& job) {
-  const json& m = job["material"];
-  Material mat;
-  mat.E_Pa = m["E_GPa"].get<double>() * 1e9;
-  mat.nu = m["nu"].get<double>();
-  mat.density_kg_m3 = m["density_kg_m3"].get<double>();
-  mat.strain_threshold = m["strain_threshold"].get<double>();
-  mat.bending_factor = m["bending_factor"].get<double>();
-  mat.weak_fraction = m["weak_fraction"].get<double>();
-  mat.weak_stiffness_factor = m["weak_stiffness_factor"].get<double>();
-  mat.restitution = m["restitution"].get<double>();
-  mat.friction = m["friction"].get<double>();
-  mat.contact_stiffness_factor = m["contact_stiffness_factor"].get<double>();
-  return mat;
-}
+Material material_of(const json& job) { return material_from_job(job["material"]); }
 
 Vec3 sum_force(const ParticleStore& p, const std::vector<std::uint32_t>& ids) {
   Vec3 s;

@@ -73,18 +73,7 @@ TEST(JobLoads, BlastDamageStartsAtTheBorehole) {
   job["run"]["t_end_us"] = 4;
   job = validate_job(job);
   const json& scene = job["scene"];
-  const json& mj = job["material"];
-  Material mat;  // as run_job converts it
-  mat.E_Pa = mj["E_GPa"].get<double>() * 1e9;
-  mat.nu = mj["nu"].get<double>();
-  mat.density_kg_m3 = mj["density_kg_m3"].get<double>();
-  mat.strain_threshold = mj["strain_threshold"].get<double>();
-  mat.bending_factor = mj["bending_factor"].get<double>();
-  mat.weak_fraction = mj["weak_fraction"].get<double>();
-  mat.weak_stiffness_factor = mj["weak_stiffness_factor"].get<double>();
-  mat.restitution = mj["restitution"].get<double>();
-  mat.friction = mj["friction"].get<double>();
-  mat.contact_stiffness_factor = mj["contact_stiffness_factor"].get<double>();
+  const Material mat = material_from_job(job["material"]);
   SceneSummary summary;
   Model model = build_scene(scene, mat, 1, &summary);
   Adjacency adj;
