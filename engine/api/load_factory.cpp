@@ -126,7 +126,7 @@ std::unique_ptr<Load> crack_pressure(const json& load, const json& scene, const 
   s.returning_tensile = load["returning_tensile"].get<bool>();
   // Half a diameter picks the outermost layer of a face, also on a random packing's rough one.
   return std::make_unique<CrackPressure>(
-      s, crack_cube_faces(model.particles, *spec.crack, 0.5 * spec.d_max_m()));
+      s, crack_cube_faces(model.particles, *spec.crack, 0.5 * spec.d_max_m()), &model.beams);
 }
 
 std::unique_ptr<Load> quiet_mantle(const json& scene, const Model& model) {

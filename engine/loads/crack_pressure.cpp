@@ -11,7 +11,9 @@ namespace brisance {
 using load_checks::num;
 using load_checks::require;
 
-CrackPressure::CrackPressure(const CrackPressureSettings& s, CrackCubeFaces faces) : s_(s) {
+CrackPressure::CrackPressure(const CrackPressureSettings& s, CrackCubeFaces faces,
+                             const BeamStore* body)
+    : s_(s) {
   require(std::isfinite(s.P_app_Pa) && s.P_app_Pa >= 0, "P_app_Pa", s.P_app_Pa, ">= 0");
   require(std::isfinite(s.duration_s) && s.duration_s > 0, "duration_s", s.duration_s, "> 0");
   require(std::isfinite(s.p0) && std::abs(s.p0) <= 1, "p0", s.p0, "-1..1 (seed: -0.2..0.15)");
@@ -42,7 +44,7 @@ CrackPressure::CrackPressure(const CrackPressureSettings& s, CrackCubeFaces face
     patches.push_back({std::move(faces.rear), s.rc_fraction * s.P_app_Pa, s.rc_start_s,
                        s.rc_start_s + s.rc_duration_s});
   }
-  surfaces_ = std::make_unique<SurfacePressure>(std::move(patches));
+  surfaces_ = std::make_unique<SurfacePressure>(std::move(patches), body);
 }
 
 }  // namespace brisance

@@ -40,7 +40,9 @@ struct CrackCubeFaces {
 class CrackPressure : public Load {
  public:
   /// Throws InputError for bad settings, empty flanks, or a requested wave on an empty face.
-  CrackPressure(const CrackPressureSettings& s, CrackCubeFaces faces);
+  /// `body`: see SurfacePressure (face particles that lose all their beams stop being pushed).
+  CrackPressure(const CrackPressureSettings& s, CrackCubeFaces faces,
+                const BeamStore* body = nullptr);
   void apply(double t_s, ParticleStore& p) override { surfaces_->apply(t_s, p); }
   double work_J() const override { return surfaces_->work_J(); }
   const SurfacePressure& surfaces() const { return *surfaces_; }

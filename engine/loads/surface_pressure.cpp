@@ -8,8 +8,8 @@
 
 namespace brisance {
 
-SurfacePressure::SurfacePressure(std::vector<PressurePatch> patches)
-    : patches_(std::move(patches)) {
+SurfacePressure::SurfacePressure(std::vector<PressurePatch> patches, const BeamStore* body)
+    : body_(body), patches_(std::move(patches)) {
   std::size_t slots = 0;
   for (std::size_t k = 0; k < patches_.size(); ++k) {
     const PressurePatch& pp = patches_[k];
@@ -29,9 +29,41 @@ SurfacePressure::SurfacePressure(std::vector<PressurePatch> patches)
   }
   closed_.assign(patches_.size(), 0);
   work_.resize(slots);
+  for (const PressurePatch& pp : patches_) detached_.emplace_back(pp.face.particles.size(), 0);
+}
+
+std::size_t SurfacePressure::detached_count() const {
+  std::size_t n = 0;
+  for (const auto& d : detached_)
+    for (unsigned char x : d) n += x;
+  return n;
+}
+
+void SurfacePressure::release_detached(const ParticleStore& p) {
+  bool suspect = false;
+  for (std::size_t k = 0; k < patches_.size() && !suspect; ++k) {
+    if (closed_[k]) continue;
+    const auto& ids = patches_[k].face.particles;
+    for (std::size_t j = 0; j < ids.size() && !suspect; ++j)
+      suspect = !detached_[k][j] && (p.tag[ids[j]] & tag::lost_beam);
+  }
+  if (!suspect) return;
+  has_intact_.assign(p.size(), 0);
+  const BeamStore& b = *body_;
+  for (std::size_t e = 0; e < b.size(); ++e)
+    if (b.intact[e]) has_intact_[b.i[e]] = has_intact_[b.j[e]] = 1;
+  for (std::size_t k = 0; k < patches_.size(); ++k) {
+    const auto& ids = patches_[k].face.particles;
+    for (std::size_t j = 0; j < ids.size(); ++j)
+      if (!has_intact_[ids[j]]) detached_[k][j] = 1;
+  }
 }
 
 void SurfacePressure::apply(double t_s, ParticleStore& p) {
+  if (body_ && ++calls_since_check_ >= kRecheckCalls) {
+    calls_since_check_ = 0;
+    release_detached(p);
+  }
   for (std::size_t k = 0; k < patches_.size(); ++k) {
     if (closed_[k]) continue;
     const PressurePatch& pp = patches_[k];
@@ -41,10 +73,11 @@ void SurfacePressure::apply(double t_s, ParticleStore& p) {
     const Vec3 f = on ? (-pp.pressure_Pa * pp.face.area_m2 / n) * pp.face.outward_normal : Vec3{};
     for (std::size_t j = 0; j < n; ++j) {
       const std::uint32_t i = pp.face.particles[j];
-      work_.record(first_slot_[k] + j, f, p.position(i));
-      p.fx[i] += f.x;
-      p.fy[i] += f.y;
-      p.fz[i] += f.z;
+      const Vec3 fi = detached_[k][j] ? Vec3{} : f;
+      work_.record(first_slot_[k] + j, fi, p.position(i));
+      p.fx[i] += fi.x;
+      p.fy[i] += fi.y;
+      p.fz[i] += fi.z;
     }
     // One zero-force record after the window closes completes the trapezoid.
     if (t_s >= pp.t_off_s) closed_[k] = 1;

@@ -9,6 +9,7 @@
 
 #include "engine/kernel/load.h"
 #include "engine/loads/work_meter.h"
+#include "engine/model/beam_store.h"
 
 namespace brisance {
 
@@ -31,12 +32,28 @@ class SurfacePressure : public Load {
   // apply() expects non-decreasing times (as a run calls it): a window once closed stays
   // closed and costs nothing.
   /// Throws InputError for a patch with particles but no area, or a non-unit normal.
-  explicit SurfacePressure(std::vector<PressurePatch> patches);
+  /// With `body` (the model's beams, which must outlive the load), the pressure acts on the
+  /// body only: a face particle that has lost all its beams is a chip that broke free, and
+  /// pushing it on would fling it off (tens of m/s in a few µs under confinement); it drops its
+  /// share, so the face's total force falls by area/n per detached particle.
+  explicit SurfacePressure(std::vector<PressurePatch> patches, const BeamStore* body = nullptr);
   void apply(double t_s, ParticleStore& p) override;
   double work_J() const override { return work_.work_J(); }
   const std::vector<PressurePatch>& patches() const { return patches_; }
+  /// Face particles (counted once per patch) released because they lost all their beams.
+  std::size_t detached_count() const;
 
  private:
+  /// Marks face particles that hold no intact beam. A particle loses beams only through the
+  /// kernel, which tags it lost_beam; the sweep over the beams runs only while such a particle
+  /// is still loaded, and at most every kRecheckCalls calls (a released chip gets at most that
+  /// many extra pushes).
+  void release_detached(const ParticleStore& p);
+  static constexpr int kRecheckCalls = 16;
+  const BeamStore* body_ = nullptr;
+  std::vector<std::vector<unsigned char>> detached_;  ///< per patch, per face particle
+  std::vector<unsigned char> has_intact_;             ///< scratch, per particle
+  int calls_since_check_ = 0;
   std::vector<PressurePatch> patches_;
   std::vector<std::size_t> first_slot_;
   std::vector<unsigned char> closed_;

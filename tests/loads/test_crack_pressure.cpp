@@ -164,3 +164,51 @@ TEST(CrackPressure, RejectsMissingFacesNamingTheField) {
 
 }  // namespace
 }  // namespace brisance
+
+namespace brisance {
+namespace {
+
+// A face particle that has lost every beam is a chip, not the body: the confinement stops
+// pushing it (within a few calls); one that lost only some beams still carries its share.
+TEST(SurfacePressure, ReleasesFaceParticlesThatLostAllTheirBeams) {
+  Cube c;
+  ParticleStore& p = c.m.particles;
+  BeamStore& beams = c.m.beams;
+  const std::vector<std::uint32_t> top = c.faces.top.particles;
+  ASSERT_GE(top.size(), 3u);
+  const std::uint32_t chip = top[0], cracked = top[1], whole = top[2];
+  bool cracked_kept_one = false;
+  for (std::size_t e = 0; e < beams.size(); ++e) {
+    const bool at_chip = beams.i[e] == chip || beams.j[e] == chip;
+    const bool at_cracked = beams.i[e] == cracked || beams.j[e] == cracked;
+    if (at_chip) beams.intact[e] = 0;
+    if (at_cracked && !at_chip) {
+      if (cracked_kept_one) beams.intact[e] = 0;
+      cracked_kept_one = true;
+    }
+  }
+  ASSERT_TRUE(cracked_kept_one);
+  p.tag[chip] |= tag::lost_beam;
+  p.tag[cracked] |= tag::lost_beam;
+  CrackPressureSettings s;
+  s.p0 = -0.2;  // compression on top and bottom
+  CrackPressure load(s, c.faces, &beams);
+  for (int call = 0; call < 40; ++call) {
+    test::clear_forces(p);
+    load.apply(1e-7 * call, p);
+  }
+  const double share = 0.2 * s.P_app_Pa * c.faces.top.area_m2 / top.size();
+  EXPECT_EQ(p.fz[chip], 0.0);
+  EXPECT_NEAR(p.fz[cracked], -share, 1e-12 * share);
+  EXPECT_NEAR(p.fz[whole], -share, 1e-12 * share);
+  EXPECT_EQ(load.surfaces().detached_count(), 1u);
+
+  // Without the body the chip is pushed like any face particle.
+  CrackPressure blind(s, c.faces);
+  test::clear_forces(p);
+  for (int call = 0; call < 40; ++call) blind.apply(1e-7 * call, p);
+  EXPECT_LT(p.fz[chip], 0.0);
+}
+
+}  // namespace
+}  // namespace brisance
