@@ -10,7 +10,7 @@ struct Material {
   double nu = 0.2;
   double density_kg_m3 = 2400;
   double strain_threshold = 3e-4;  ///< ε_crit
-  double bending_factor = 1.0;     ///< k_b in ε + k_b |θi − θj| > ε_crit
+  double bending_factor = 0.05;    ///< k_b in ε + k_b |θi − θj| > ε_crit (HiDEM: 0.05)
   double weak_fraction = 0.1;
   double weak_stiffness_factor = 0.1;
   double restitution = 0.5;

@@ -18,7 +18,7 @@ struct SceneSpec {
   double fraction_2 = 0.5;    ///< number fraction of the second diameter
   PackingKind packing = PackingKind::fcc;
   double bond_tolerance = 0.25;
-  double beam_width_factor = 1.0;
+  double beam_width_factor = 0.6;
   std::optional<CrackGeometry> crack;  ///< kind "crack_cube": the box's pre-cut edge crack
 
   bool bidisperse() const { return diameter_2_m > 0 && diameter_2_m != diameter_m; }

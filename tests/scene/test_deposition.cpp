@@ -63,7 +63,7 @@ TEST(DepositionPacking, BidisperseUsesBothDiametersInTheRequestedShare) {
   EXPECT_NEAR(share, 0.3, 0.03);
   EXPECT_DOUBLE_EQ(s.d_min_m, 0.1e-3);
   EXPECT_DOUBLE_EQ(s.d_max_m, 0.15e-3);
-  EXPECT_DOUBLE_EQ(m.section.width_m, 0.1e-3);
+  EXPECT_DOUBLE_EQ(m.section.width_m, 0.6 * 0.1e-3);  // default beam_width_factor × d_min
 }
 
 TEST(DepositionPacking, WholeSpheresInsideTheDomain) {
@@ -116,7 +116,7 @@ TEST(DepositionPacking, AllOrNoneOfTheSecondDiameterIsMonodisperse) {
   const Model all = build_scene(scene, Material{}, 1, &s);
   for (const double r : all.particles.radius) ASSERT_DOUBLE_EQ(r, 0.075e-3);
   EXPECT_DOUBLE_EQ(s.d_min_m, 0.15e-3);
-  EXPECT_DOUBLE_EQ(all.section.width_m, 0.15e-3);
+  EXPECT_DOUBLE_EQ(all.section.width_m, 0.6 * 0.15e-3);  // default beam_width_factor × d_min
   scene["fraction_2"] = 0.0;
   const Model none = build_scene(scene, Material{}, 1, &s);
   for (const double r : none.particles.radius) ASSERT_DOUBLE_EQ(r, 0.05e-3);
