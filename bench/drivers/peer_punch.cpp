@@ -16,24 +16,15 @@
 #include <iostream>
 #include <string>
 
+#include "bench/host_load.h"
 #include "engine/kernel/simulation.h"
 #include "engine/kernel/stable_timestep.h"
-#include "engine/scene/scene_builder.h"
 #include "engine/verify/test_models.h"
 
 namespace {
 
 using namespace brisance;
 using Clock = std::chrono::steady_clock;
-
-double load1() {
-  double l = 0;
-  if (std::FILE* f = std::fopen("/proc/loadavg", "r")) {
-    if (std::fscanf(f, "%lf", &l) != 1) l = 0;
-    std::fclose(f);
-  }
-  return l;
-}
 
 double cpu_s() {
   rusage u{};
@@ -55,7 +46,7 @@ int main(int argc, char** argv) {
   const double v0 = std::getenv("BENCH_V0") ? std::atof(std::getenv("BENCH_V0")) : 5.0;
   const int nc = std::max(2, static_cast<int>(std::lround(std::cbrt(n_target / 4.0))));
   omp_set_num_threads(threads);
-  const double load_start = load1();
+  const double load_start = bench::load1();
   const auto t_setup = Clock::now();
 
   // The peers' material where our model has the same knob: E, ρ, tensile failure strain
@@ -73,18 +64,7 @@ int main(int argc, char** argv) {
   // The peers' cube has 2·nc half-cell layers per axis (sites at a·(i + {0, ½}), i < nc): a box
   // of side (nc − ½)·a + d holds exactly those sites with every sphere inside.
   const double side_mm = ((nc - 0.5) * std::sqrt(2.0) * d_m + d_m) * 1e3 * (1 + 1e-9);
-  const nlohmann::json scene = {{"kind", "box"},
-                                {"size_mm", {side_mm, side_mm, side_mm}},
-                                {"particle_diameter_mm", d_m * 1e3},
-                                {"particle_diameter_2_mm", 0.0},
-                                {"fraction_2", 0.0},
-                                {"packing", "fcc"},
-                                {"bond_tolerance", 0.05},
-                                {"beam_width_factor", 1.0},
-                                {"diameter_mm", 140.0},
-                                {"length_mm", 280.0},
-                                {"hole_diameter_mm", 0.0}};
-  Model m = build_scene(scene, mat, 1, nullptr);
+  Model m = verify::fcc_box({side_mm, side_mm, side_mm}, d_m, mat);
   ParticleStore& p = m.particles;
   const verify::Bounds box = verify::centre_bounds(p);
   const Vec3 L = box.hi - box.lo;
@@ -123,6 +103,6 @@ int main(int argc, char** argv) {
       static_cast<unsigned long long>(sim.broken_beams()),
       100.0 * static_cast<double>(sim.broken_beams()) / static_cast<double>(bonds), punched,
       sim.contacts().candidates(), e.kinetic_translational_J + e.kinetic_rotational_J,
-      e.balance_error, load_start, load1(), u.ru_maxrss / 1024.0);
+      e.balance_error, load_start, bench::load1(), u.ru_maxrss / 1024.0);
   return sim.state_finite() ? 0 : 1;
 }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "engine/kernel/stable_timestep.h"
 #include "engine/scene/scene_builder.h"
 
 namespace brisance::verify {
@@ -49,12 +50,9 @@ Model chain(std::size_t n, double d_m, const Material& mat) {
   return m;
 }
 
-Model fcc_block(int cells_x, int cells_y, int cells_z, double d_m, const Material& mat,
-                std::uint64_t seed) {
-  const double a_mm = d_m * 1e3 * std::sqrt(2.0);
-  // Half a cell less than whole cells, so the outer layer of sites is not cut by rounding.
+Model fcc_box(Vec3 size_mm, double d_m, const Material& mat, std::uint64_t seed) {
   nlohmann::json scene = {{"kind", "box"},
-                          {"size_mm", {cells_x * a_mm, cells_y * a_mm, cells_z * a_mm}},
+                          {"size_mm", {size_mm.x, size_mm.y, size_mm.z}},
                           {"particle_diameter_mm", d_m * 1e3},
                           {"particle_diameter_2_mm", 0.0},
                           {"fraction_2", 0.0},
@@ -65,6 +63,19 @@ Model fcc_block(int cells_x, int cells_y, int cells_z, double d_m, const Materia
                           {"length_mm", 280.0},
                           {"hole_diameter_mm", 0.0}};
   return build_scene(scene, mat, seed, nullptr);
+}
+
+Model fcc_block(int cells_x, int cells_y, int cells_z, double d_m, const Material& mat,
+                std::uint64_t seed) {
+  const double a_mm = d_m * 1e3 * std::sqrt(2.0);
+  // Half a cell less than whole cells, so the outer layer of sites is not cut by rounding.
+  return fcc_box({cells_x * a_mm, cells_y * a_mm, cells_z * a_mm}, d_m, mat, seed);
+}
+
+double beam_dt_crit_s(const Model& m) {
+  Adjacency adj;
+  adj.build(m.particles.size(), m.beams);
+  return stable_timestep(m, adj, 0.0).dt_crit_s;
 }
 
 }  // namespace brisance::verify

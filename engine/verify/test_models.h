@@ -18,7 +18,11 @@ Model two_particles(Vec3 e, double d_m, const Material& mat);
 /// n particles on the x axis at spacing d, neighbours joined by beams.
 Model chain(std::size_t n, double d_m, const Material& mat);
 
-/// FCC box of the given cell counts (cube side a = d√2), through build_scene.
+/// FCC packing of one particle size d in a box of the given size, through build_scene, every
+/// scene field explicit (beam width w = d, bond tolerance 0.05) so scene defaults do not move it.
+Model fcc_box(Vec3 size_mm, double d_m, const Material& mat, std::uint64_t seed = 1);
+
+/// FCC box of the given cell counts (cube side a = d√2).
 Model fcc_block(int cells_x, int cells_y, int cells_z, double d_m, const Material& mat,
                 std::uint64_t seed = 1);
 
@@ -27,6 +31,9 @@ struct Bounds {
   Vec3 lo, hi;
 };
 Bounds centre_bounds(const ParticleStore& p);
+
+/// Critical time step of the intact beams alone (Lanczos; no contact bound).
+double beam_dt_crit_s(const Model& m);
 
 /// Finalizes section constants for a hand-built model (w = d_min, G from ν).
 void set_section(Model& m, double width_m);

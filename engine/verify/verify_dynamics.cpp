@@ -9,22 +9,15 @@
 #include "engine/api/verification.h"
 #include "engine/kernel/beam_forces.h"
 #include "engine/kernel/run_loop.h"
-#include "engine/kernel/stable_timestep.h"
-#include "engine/loads/point_force.h"
 #include "engine/verify/cases.h"
 #include "engine/verify/test_models.h"
+#include "engine/verify/wave_bar.h"
 
 namespace brisance::verify {
 
 namespace {
 
 Vec3 unit(Vec3 v) { return (1.0 / norm(v)) * v; }
-
-double dt_crit_beams(const Model& m) {
-  Adjacency adj;
-  adj.build(m.particles.size(), m.beams);
-  return stable_timestep(m, adj, 0.0).dt_crit_s;
-}
 
 /// Largest deformation measure over intact beams: |strain|, |θi|, |θj|, |twist|.
 double max_deformation(const Model& m) {
@@ -48,61 +41,15 @@ Vec3 centroid(const ParticleStore& p) {
 
 VerificationResult wave_speed() {
   VerificationResult r = started("wave_speed", "P-wave speed along a 4×4×120-cell FCC bar / analytic, m/s");
-  const double d = 1e-4;
-  Material mat = reference_material();
-  Model m = fcc_block(4, 4, 120, d, mat);
-  ParticleStore& p = m.particles;
-  // Reference: with w = d each beam is an isotropic spring (EA/L = 12EI/L³ = E d), the lattice
-  // has Poisson ratio 0 and uniaxial strain is exact even with free faces, so the long-wave
-  // speed is c² = Σ_beams k_b Δz_b² / Σ m (bulk FCC: c = √(12E/(πρ))).
-  double k_dz2 = 0, mass = 0;
-  for (std::size_t b = 0; b < m.beams.size(); ++b) {
-    const double dz = m.beams.rest_length[b] * m.beams.az[b];
-    k_dz2 += beam_stiffness(m.section, m.beams.rest_length[b], m.beams.stiffness_factor[b]).axial *
-             dz * dz;
-  }
-  for (std::size_t i = 0; i < p.size(); ++i) mass += p.mass(i);
-  const double zmin = centre_bounds(p).lo.z;
-  const double c_ref = std::sqrt(k_dz2 / mass);
-  const double a = d * std::sqrt(2.0);
-  const double tau = 30 * a / c_ref;  // pulse ≈ 30 cells long: dispersion below 0.2 %
-  std::vector<std::uint32_t> face;
-  for (std::uint32_t i = 0; i < p.size(); ++i)
-    if (p.pz[i] < zmin + 0.25 * a) face.push_back(i);
-  const double F0 = 1e-3;
-  Simulation sim(m, {.dt_s = 0.5 * dt_crit_beams(m), .fracture = false, .contacts = false});
-  sim.add_load(std::make_unique<PointForces>(face, [&](double t, std::size_t) {
-    const double s = t < tau ? std::sin(M_PI * t / tau) : 0.0;
-    return Vec3{0, 0, F0 * s * s};
-  }));
-  sim.start();
-  const double zs[2] = {zmin + 40 * a, zmin + 80 * a};
-  std::vector<std::uint32_t> station[2];
-  for (int s = 0; s < 2; ++s)
-    for (std::uint32_t i = 0; i < p.size(); ++i)
-      if (std::abs(p.pz[i] - zs[s]) < 0.25 * a) station[s].push_back(i);
-  double sum_tv[2] = {0, 0}, sum_v[2] = {0, 0};
-  const double t_stop = (80 * a) / c_ref + tau + 10 * a / c_ref;
-  while (sim.time_s() < t_stop) {
-    sim.step();
-    for (int s = 0; s < 2; ++s) {
-      // Window each station to its incoming pulse, before the far-end reflection arrives.
-      const double t_end = (zs[s] - zmin) / c_ref + tau + 10 * a / c_ref;
-      if (sim.time_s() > t_end) continue;
-      double v = 0;
-      for (std::uint32_t i : station[s]) v += p.vz[i];
-      v /= station[s].size();
-      sum_tv[s] += sim.time_s() * v;
-      sum_v[s] += v;
-    }
-  }
-  const double t1 = sum_tv[0] / sum_v[0], t2 = sum_tv[1] / sum_v[1];
-  const double c = (zs[1] - zs[0]) / (t2 - t1);
+  const Material mat = reference_material();
+  WaveBar bar = wave_bar();
+  const WaveSpeedRun run = run_wave_bar(bar, 0.5);
+  const double c = run.c_m_s, c_ref = bar.c_ref_m_s;
   conclude(r, c, c_ref, std::abs(c / c_ref - 1), 0.02, std::abs(c / c_ref - 1) <= 0.02);
   std::ostringstream note;
-  note << "pulse-centroid arrival at 40 and 80 cells; " << p.size() << " particles, "
-       << sim.steps() << " steps; bulk √(12E/πρ) = " << std::sqrt(12 * mat.E_Pa / (M_PI * mat.density_kg_m3))
-       << " m/s";
+  note << "pulse-centroid arrival at 40 and 80 cells; " << bar.model.particles.size()
+       << " particles, " << run.steps << " steps; bulk √(12E/πρ) = "
+       << std::sqrt(12 * mat.E_Pa / (M_PI * mat.density_kg_m3)) << " m/s";
   r.note = note.str();
   return r;
 }
@@ -137,7 +84,7 @@ VerificationResult rigid_rotation() {
     p.set_velocity(i, cross(omega, p.position(i) - c));
     p.set_angular_velocity(i, omega);
   }
-  Simulation sim(m, {.dt_s = 0.5 * dt_crit_beams(m), .fracture = true, .contacts = true});
+  Simulation sim(m, {.dt_s = 0.5 * beam_dt_crit_s(m), .fracture = true, .contacts = true});
   sim.start();
   for (int s = 0; s < 2000; ++s) sim.step();
   worst = std::max(worst, max_deformation(m));
@@ -161,7 +108,7 @@ VerificationResult energy_conservation() {
   // The block's fundamental shear shape: elastic vibration, no fracture.
   for (std::size_t i = 0; i < p.size(); ++i)
     p.vx[i] = 0.01 * std::sin(M_PI * (p.pz[i] - zmin) / (zmax - zmin));
-  Simulation sim(m, {.dt_s = 0.5 * dt_crit_beams(m), .fracture = false, .contacts = true});
+  Simulation sim(m, {.dt_s = 0.5 * beam_dt_crit_s(m), .fracture = false, .contacts = true});
   sim.start();
   const double e0 = sim.energy().total_J();
   // The leapfrog conserves a shadow energy: the measured energy oscillates by O((ω Δt)²)
@@ -202,7 +149,7 @@ VerificationResult stability_limit() {
       m.particles.set_velocity(i, 1e-6 * Vec3{g(rng), g(rng), g(rng)});
       m.particles.set_angular_velocity(i, (1e-6 / d) * Vec3{g(rng), g(rng), g(rng)});
     }
-    Simulation sim(m, {.dt_s = safety * dt_crit_beams(m), .fracture = false, .contacts = false});
+    Simulation sim(m, {.dt_s = safety * beam_dt_crit_s(m), .fracture = false, .contacts = false});
     RunLoopSettings s;
     s.t_end_s = 3000 * sim.dt_s();
     s.max_energy_error = 5.0;  // leapfrog's energy error near the limit is large but bounded

@@ -1,0 +1,49 @@
+#pragma once
+// The wave_speed verification problem, reusable: the case (verify_dynamics.cpp) runs it at
+// dt_safety 0.5, the time-step sweep (bench/speed_accuracy/sa_driver.cpp) runs it at many and
+// adds its energy-balance checks through the after-step hook.
+#include <cstdint>
+#include <functional>
+
+#include "engine/kernel/simulation.h"
+#include "engine/model/model.h"
+
+namespace brisance::verify {
+
+/// A 4×4×120-cell FCC bar, d = 0.1 mm, w = d (each beam an isotropic spring, Poisson ratio 0, so
+/// uniaxial strain is exact even with free faces), of the reference material.
+struct WaveBar {
+  Model model;
+  double cell_m = 0;      ///< cube side a = d√2
+  double zmin_m = 0;      ///< the loaded face (lowest particle centres)
+  double c_ref_m_s = 0;   ///< axial_wave_speed_z_m_s of the bar
+  double pulse_s = 0;     ///< duration of the sin² force pulse (≈ 30 cells long)
+  double dt_crit_s = 0;   ///< beam_dt_crit_s of the bar (test_models.h)
+};
+
+WaveBar wave_bar();
+
+/// Long-wave speed of uniaxial strain along z from the beams' axial springs alone,
+/// c² = Σ_beams k_b Δz_b² / Σ m: exact for w = d (k_n = k_t) with Poisson ratio 0.
+double axial_wave_speed_z_m_s(const Model& m);
+
+/// Called after every step; returning false stops the run (no speed is measured then).
+using WaveStepHook = std::function<bool(Simulation&)>;
+
+struct WaveSpeedRun {
+  double c_m_s = 0;               ///< measured; NaN when the hook stopped the run
+  double dt_s = 0;
+  std::uint64_t steps = 0;
+  bool stopped = false;           ///< the hook returned false
+  double wall_s = 0;              ///< sim.start() to the last step, the hook's work included
+  double final_balance_error = 0; ///< energy balance after the last step; NaN when stopped
+};
+
+/// Pushes the bar's z = min face with the sin² pulse (fracture and contacts off) at
+/// dt = dt_safety × dt_crit and times the pulse's arrival at 40 and 80 cells: each station's
+/// mean v_z, windowed to its incoming pulse (before the far-end reflection), gives a
+/// velocity-weighted centroid time; the speed is the station distance over their difference.
+/// The run ends once the pulse has passed the far station. Moves the bar's particles.
+WaveSpeedRun run_wave_bar(WaveBar& bar, double dt_safety, const WaveStepHook& after_step = {});
+
+}  // namespace brisance::verify
