@@ -9,30 +9,19 @@
 # to fit (0.2 and 0.15 mm at 3 mm) leaves the alpha/s_f fields empty.
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
-root=$(cd "$here/../.." && pwd)
-build=${1:-$root/build}
-cli=${BRISANCE:-$build/engine/brisance}
-[[ -x $cli ]] || { echo "needs $cli: cmake --build $build --target brisance (or set BRISANCE)" >&2; exit 2; }
-export OMP_WAIT_POLICY=${OMP_WAIT_POLICY:-passive}
+source "$here/crack_sweep_common.sh"
+crack_sweep_setup "${1:-}"
 DIAMETERS_MM=${DIAMETERS_MM:-"0.2 0.15 0.1 0.08"}
 REPLICAS=${REPLICAS:-1}
 SIZE_MM=${SIZE_MM:-3}
 T_END_US=${T_END_US:-10}
 THREADS=${THREADS:-2}
 OUT=${OUT:-$here/crack_resolution.csv}
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
+columns=(particles steps wall_s particle_steps_per_s alpha alpha_err alpha_error_vs_5_3 s_f s_f_err)
+row_uptime=1  # the runs are long: each row's load average
 echo "uptime before: $(uptime)" >&2
-echo "particle_diameter_mm,particles,steps,wall_s,particle_steps_per_s,alpha,alpha_err,alpha_error_vs_5_3,s_f,s_f_err" >"$OUT"
+crack_sweep_header particle_diameter_mm
 for d in $DIAMETERS_MM; do
-  "$cli" run "$root/examples/crack_cube.json" --out "$work/d_$d" --threads "$THREADS" \
-    --set "load.p0=0" --set "replicas=$REPLICAS" --set "scene.size_mm=$SIZE_MM" \
-    --set "scene.particle_diameter_mm=$d" --set "run.t_end_us=$T_END_US" \
-    --set "name=crack_d_$d" >"$work/d_$d.log" 2>&1 ||
-    { echo "d=$d failed:" >&2; tail -5 "$work/d_$d.log" >&2; continue; }
-  /usr/bin/python3 "$here/crack_result_row.py" "$work/d_$d/result.json" \
-    "particle_diameter_mm=$d" particles steps wall_s particle_steps_per_s alpha alpha_err \
-    alpha_error_vs_5_3 s_f s_f_err | tee -a "$OUT"
-  echo "  ($(uptime))" >&2
+  crack_sweep_row "d_$d" "particle_diameter_mm=$d" "load.p0=0" "scene.particle_diameter_mm=$d"
 done
 echo "uptime after: $(uptime)" >&2
