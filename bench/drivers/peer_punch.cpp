@@ -61,6 +61,9 @@ int main(int argc, char** argv) {
   mat.friction = std::tan(M_PI / 6);
   mat.restitution = 1.0;
   mat.damping_per_s = 0;
+  // Fixed, not the default (0.05 since the crack-cube calibration): the README's peer ratios
+  // were measured with k_b = 1, which breaks ~21 % of the beams in 200 steps of the punch.
+  mat.bending_factor = 1.0;
   // The peers' cube has 2·nc half-cell layers per axis (sites at a·(i + {0, ½}), i < nc): a box
   // of side (nc − ½)·a + d holds exactly those sites with every sphere inside.
   const double side_mm = ((nc - 0.5) * std::sqrt(2.0) * d_m + d_m) * 1e3 * (1 + 1e-9);

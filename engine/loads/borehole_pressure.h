@@ -22,7 +22,8 @@
 //    borehole_wall applies P_post as a wall pressure on the wall particles only.
 //    The all_particles push gives each particle the acceleration 3·P_post/(4ρr), ∝ 1/diameter:
 //    post_fraction is tied to the resolution it was calibrated at (the lab cylinder at 3 mm and
-//    85 MPa: 0.009 / 0.010 / 0.012 → largest fragment 0.81 / 0.55 / 0.19; see the example).
+//    85 MPa, default material: 0.004 / 0.01 / 0.015 / 0.02 → largest fragment 0.96 / 0.88 /
+//    0.72 / 0.51; the example uses 0.02, Paper II's "P_post ~ 0.02 P_peak").
 // Work is integrated per loaded particle with the trapezoidal rule (WorkMeter). Each step costs
 // O(loaded particles) and nothing once every window has closed.
 #include <cstdint>
