@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
+#include "engine/kernel/contact_pair.h"
 #include "engine/kernel/parallel.h"
 
 namespace brisance {
@@ -18,118 +20,202 @@ ContactParameters ContactParameters::from(const Material& m, double d_min_m) {
           damping_ratio_for_restitution(m.restitution), m.friction};
 }
 
-static std::size_t count_candidates(const ParticleStore& p) {
-  std::size_t n = 0;
-  for (std::uint32_t t : p.tag) n += (t & tag::contact_candidate) != 0;
-  return n;
+namespace {
+/// Members of the candidate collection are counted and gathered in blocks of this many
+/// particles; the neighbour search works in blocks of kSearchBlock members (small, so that the
+/// few thousand candidates of a small scene still split over the threads). Neither size changes
+/// a result: both only decide which thread writes which part of an output laid out in order.
+constexpr std::size_t kTagBlock = 16384, kSearchBlock = 512;
+
+struct AnyFlag {
+  bool set = false;
+  AnyFlag& operator+=(const AnyFlag& o) {
+    set = set || o.set;
+    return *this;
+  }
+};
+
+/// Axis-aligned bounds and largest radius of the members (min and max are exact in any order).
+struct MemberBounds {
+  double lo[3] = {std::numeric_limits<double>::max(), std::numeric_limits<double>::max(),
+                  std::numeric_limits<double>::max()};
+  double hi[3] = {-std::numeric_limits<double>::max(), -std::numeric_limits<double>::max(),
+                  -std::numeric_limits<double>::max()};
+  double r_max = 0;
+  void add(const double c[3], double r) {
+    for (int a = 0; a < 3; ++a) {
+      lo[a] = std::min(lo[a], c[a]);
+      hi[a] = std::max(hi[a], c[a]);
+    }
+    r_max = std::max(r_max, r);
+  }
+  MemberBounds& operator+=(const MemberBounds& o) {
+    for (int a = 0; a < 3; ++a) {
+      lo[a] = std::min(lo[a], o.lo[a]);
+      hi[a] = std::max(hi[a], o.hi[a]);
+    }
+    r_max = std::max(r_max, o.r_max);
+    return *this;
+  }
+};
+
+std::size_t count_candidates(const ParticleStore& p) {
+  return blocked_reduce<std::size_t>(
+      p.size(),
+      [&](std::size_t i0, std::size_t i1) {
+        std::size_t n = 0;
+        for (std::size_t i = i0; i < i1; ++i) n += (p.tag[i] & tag::contact_candidate) != 0;
+        return n;
+      },
+      kTagBlock);
 }
+
+/// The intact beam joining i and j (owned by whichever is its i end), kNone if there is none,
+/// kMany if there are several.
+std::uint32_t joining_beam(const BeamStore& b, const Adjacency& adj, std::uint32_t i,
+                           std::uint32_t j, std::uint32_t kNone, std::uint32_t kMany) {
+  std::uint32_t found = kNone;
+  for (int side = 0; side < 2; ++side) {
+    const std::uint32_t owner = side ? j : i, other = side ? i : j;
+    for (std::uint32_t x = adj.first[owner]; x < adj.first[owner + 1]; ++x) {
+      const std::uint32_t k = adj.owned_beam(x);
+      if (b.j[k] != other || !b.intact[k]) continue;
+      if (found != kNone) return kMany;
+      found = k;
+    }
+  }
+  return found;
+}
+}  // namespace
 
 bool Contacts::needs_rebuild(const ParticleStore& p, bool beams_broke) const {
   if (tagged_at_build_ == SIZE_MAX) return true;
   if (beams_broke && count_candidates(p) != tagged_at_build_) return true;
   const double lim2 = 0.25 * skin_m_ * skin_m_;
-  for (std::size_t m = 0; m < members_.size(); ++m) {
-    const std::uint32_t i = members_[m];
-    const double dx = p.px[i] - ref_x_[m], dy = p.py[i] - ref_y_[m], dz = p.pz[i] - ref_z_[m];
-    if (dx * dx + dy * dy + dz * dz > lim2) return true;
-  }
-  return false;
+  return blocked_reduce<AnyFlag>(members_.size(), [&](std::size_t m0, std::size_t m1) {
+           AnyFlag moved;
+           for (std::size_t m = m0; m < m1 && !moved.set; ++m) {
+             const std::uint32_t i = members_[m];
+             const double dx = p.px[i] - ref_x_[m], dy = p.py[i] - ref_y_[m],
+                          dz = p.pz[i] - ref_z_[m];
+             moved.set = dx * dx + dy * dy + dz * dz > lim2;
+           }
+           return moved;
+         }).set;
 }
 
-void Contacts::rebuild(const ParticleStore& p) {
+void Contacts::rebuild(const Model& model, const Adjacency& adj) {
+  const ParticleStore& p = model.particles;
   ++rebuilds_;
-  members_.clear();
-  for (std::uint32_t i = 0; i < p.size(); ++i)
-    if (p.tag[i] & tag::contact_candidate) members_.push_back(i);
-  tagged_at_build_ = members_.size();
-  ref_x_.resize(members_.size());
-  ref_y_.resize(members_.size());
-  ref_z_.resize(members_.size());
-  double r_max = 0;
-  for (std::size_t m = 0; m < members_.size(); ++m) {
-    const std::uint32_t i = members_[m];
-    ref_x_[m] = p.px[i]; ref_y_[m] = p.py[i]; ref_z_[m] = p.pz[i];
-    r_max = std::max(r_max, p.radius[i]);
-  }
-  cells_.build(p, members_, 2 * r_max + skin_m_);
-  // Neighbour list in CSR: count, scan, fill — each member's neighbours in cell order.
-  std::vector<std::uint32_t> count(members_.size() + 1, 0);
-  auto visit = [&](std::size_t m, auto&& emit) {
-    const std::uint32_t i = members_[m];
-    cells_.for_each_near(p.px[i], p.py[i], p.pz[i], [&](std::uint32_t j) {
-      if (j == i) return;
-      const double dx = p.px[j] - p.px[i], dy = p.py[j] - p.py[i], dz = p.pz[j] - p.pz[i];
-      const double cut = p.radius[i] + p.radius[j] + skin_m_;
-      if (dx * dx + dy * dy + dz * dz < cut * cut) emit(j);
-    });
-  };
-  for_blocks(members_.size(), [&](std::size_t m0, std::size_t m1) {
-    for (std::size_t m = m0; m < m1; ++m) visit(m, [&](std::uint32_t) { ++count[m + 1]; });
-  });
-  for (std::size_t m = 0; m < members_.size(); ++m) count[m + 1] += count[m];
-  nbr_offset_ = count;
+  // Candidates in ascending id: count per block of particles, scan, gather in parallel.
+  const std::size_t n = p.size(), n_tag_blocks = (n + kTagBlock - 1) / kTagBlock;
+  block_count_.assign(n_tag_blocks + 1, 0);
+  for_blocks(
+      n,
+      [&](std::size_t i0, std::size_t i1) {
+        std::uint32_t c = 0;
+        for (std::size_t i = i0; i < i1; ++i) c += (p.tag[i] & tag::contact_candidate) != 0;
+        block_count_[i0 / kTagBlock + 1] = c;
+      },
+      kTagBlock);
+  for (std::size_t b = 0; b < n_tag_blocks; ++b) block_count_[b + 1] += block_count_[b];
+  const std::size_t nm = block_count_.back();
+  members_.resize(nm);
+  ref_x_.resize(nm);
+  ref_y_.resize(nm);
+  ref_z_.resize(nm);
+  tagged_at_build_ = nm;
+  const MemberBounds box = blocked_reduce<MemberBounds>(
+      n,
+      [&](std::size_t i0, std::size_t i1) {
+        MemberBounds bb;
+        std::size_t w = block_count_[i0 / kTagBlock];
+        for (std::size_t i = i0; i < i1; ++i) {
+          if (!(p.tag[i] & tag::contact_candidate)) continue;
+          const double c[3] = {p.px[i], p.py[i], p.pz[i]};
+          members_[w] = static_cast<std::uint32_t>(i);
+          ref_x_[w] = c[0]; ref_y_[w] = c[1]; ref_z_[w] = c[2];
+          bb.add(c, p.radius[i]);
+          ++w;
+        }
+        return bb;
+      },
+      kTagBlock);
+  grid_.build(p, members_, box.lo, box.hi, 2 * box.r_max + skin_m_);
+
+  // Neighbour lists: each block of members searches into its own buffer, each member's
+  // neighbours in ascending cell order (the grid's rows), then the buffers are laid end to end
+  // in block order, so the CSR is the same for any thread count.
+  const std::size_t n_search_blocks = (nm + kSearchBlock - 1) / kSearchBlock;
+  if (block_nbr_.size() < n_search_blocks) block_nbr_.resize(n_search_blocks);
+  nbr_offset_.assign(nm + 1, 0);
+  const std::uint32_t* const gid = grid_.id();
+  const double *const gx = grid_.x(), *const gy = grid_.y(), *const gz = grid_.z(),
+               *const gr = grid_.r();
+  const double skin = skin_m_;
+  for_blocks(
+      nm,
+      [&](std::size_t m0, std::size_t m1) {
+        std::vector<std::uint32_t>& out = block_nbr_[m0 / kSearchBlock];
+        out.clear();
+        for (std::size_t m = m0; m < m1; ++m) {
+          const std::uint32_t i = members_[m];
+          const double xi = p.px[i], yi = p.py[i], zi = p.pz[i], ri = p.radius[i];
+          const std::size_t before = out.size();
+          grid_.for_each_row_near(xi, yi, zi, [&](std::uint32_t s0, std::uint32_t s1) {
+            for (std::uint32_t s = s0; s < s1; ++s) {
+              const double dx = gx[s] - xi, dy = gy[s] - yi, dz = gz[s] - zi;
+              const double cut = ri + gr[s] + skin;
+              if (dx * dx + dy * dy + dz * dz < cut * cut && gid[s] != i) out.push_back(gid[s]);
+            }
+          });
+          nbr_offset_[m + 1] = static_cast<std::uint32_t>(out.size() - before);
+        }
+      },
+      kSearchBlock);
+  for (std::size_t m = 0; m < nm; ++m) nbr_offset_[m + 1] += nbr_offset_[m];
   nbr_.resize(nbr_offset_.back());
-  for_blocks(members_.size(), [&](std::size_t m0, std::size_t m1) {
-    for (std::size_t m = m0; m < m1; ++m) {
-      std::uint32_t w = nbr_offset_[m];
-      visit(m, [&](std::uint32_t j) { nbr_[w++] = j; });
-    }
-  });
+  bond_.resize(nbr_.size());
+  const BeamStore& beams = model.beams;
+  for_blocks(
+      nm,
+      [&](std::size_t m0, std::size_t m1) {
+        const std::vector<std::uint32_t>& in = block_nbr_[m0 / kSearchBlock];
+        std::copy(in.begin(), in.end(), nbr_.begin() + nbr_offset_[m0]);
+        for (std::size_t m = m0; m < m1; ++m)
+          for (std::uint32_t s = nbr_offset_[m]; s < nbr_offset_[m + 1]; ++s)
+            bond_[s] = joining_beam(beams, adj, members_[m], nbr_[s], kNoBond, kManyBonds);
+      },
+      kSearchBlock);
+  bonds_beam_count_ = beams.size();
 }
 
-bool Contacts::bonded(const Model& m, const Adjacency& adj, std::uint32_t i, std::uint32_t j) {
-  return adj.bonded(m.beams, i, j);
+void Contacts::refresh_bonds(const Model& model, const Adjacency& adj) {
+  for_blocks(
+      members_.size(),
+      [&](std::size_t m0, std::size_t m1) {
+        for (std::size_t m = m0; m < m1; ++m)
+          for (std::uint32_t s = nbr_offset_[m]; s < nbr_offset_[m + 1]; ++s)
+            bond_[s] = joining_beam(model.beams, adj, members_[m], nbr_[s], kNoBond, kManyBonds);
+      },
+      kSearchBlock);
+  bonds_beam_count_ = model.beams.size();
 }
 
-namespace {
-struct PairLoad {
-  Vec3 force_i, torque_i;
-  double power_W = 0, energy_J = 0;
-  bool touching = false;
-};
-
-PairLoad pair_load(const ParticleStore& p, const ContactParameters& c, std::uint32_t i,
-                   std::uint32_t j) {
-  PairLoad out;
-  const Vec3 d{p.px[j] - p.px[i], p.py[j] - p.py[i], p.pz[j] - p.pz[i]};
-  const double dist = norm(d);
-  const double overlap = p.radius[i] + p.radius[j] - dist;
-  if (overlap <= 0 || dist <= 0) return out;
-  out.touching = true;
-  const Vec3 n = (1.0 / dist) * d;  // from i to j
-  const double mi = p.inv_mass[i] > 0 ? 1.0 / p.inv_mass[i] : 0.0;
-  const double mj = p.inv_mass[j] > 0 ? 1.0 / p.inv_mass[j] : 0.0;
-  const double m_eff = (mi > 0 && mj > 0) ? mi * mj / (mi + mj) : std::max(mi, mj);
-  const double cn = 2.0 * c.damping_ratio * std::sqrt(c.stiffness_N_m * m_eff);
-  // Velocity of j's contact point relative to i's.
-  const Vec3 vrel = p.velocity(j) - p.velocity(i) -
-                    cross(p.angular_velocity(j), p.radius[j] * n) -
-                    cross(p.angular_velocity(i), p.radius[i] * n);
-  const double vn = dot(vrel, n);
-  // Unclamped linear spring–dashpot: its rebound coefficient is exactly the configured one.
-  const double fn = c.stiffness_N_m * overlap - cn * vn;
-  out.force_i = -fn * n;
-  out.power_W = cn * vn * vn;
-  out.energy_J = 0.5 * c.stiffness_N_m * overlap * overlap;
-  if (c.friction > 0) {
-    const Vec3 vt = vrel - vn * n;
-    const double vt_norm = norm(vt);
-    if (vt_norm > 0) {
-      // Regularized Coulomb: viscous below the sliding limit μ|Fn|.
-      const double ft = std::min(c.friction * std::abs(fn), cn * vt_norm);
-      const Vec3 f_t = (ft / vt_norm) * vt;
-      out.force_i += f_t;
-      out.torque_i = cross(p.radius[i] * n, f_t);
-      out.power_W += ft * vt_norm;
-    }
-  }
-  return out;
+bool Contacts::bonded_now(const Model& m, const Adjacency& adj, std::size_t entry,
+                          std::uint32_t i, std::uint32_t j, bool bonds_current) const {
+  if (!bonds_current) return adj.bonded(m.beams, i, j);
+  const std::uint32_t k = bond_[entry];
+  if (k == kNoBond) return false;  // beams never heal
+  if (k == kManyBonds) return adj.bonded(m.beams, i, j);
+  return m.beams.intact[k] != 0;
 }
-}  // namespace
+
 
 ContactStepStats Contacts::add_forces(Model& m, const Adjacency& adj, bool beams_broke) {
   ParticleStore& p = m.particles;
-  if (needs_rebuild(p, beams_broke)) rebuild(p);
+  if (needs_rebuild(p, beams_broke)) rebuild(m, adj);
+  if (!bonds_current(m.beams)) refresh_bonds(m, adj);
   ContactStepStats s = blocked_reduce<ContactStepStats>(members_.size(), [&](std::size_t m0,
                                                                              std::size_t m1) {
     ContactStepStats block;
@@ -138,8 +224,11 @@ ContactStepStats Contacts::add_forces(Model& m, const Adjacency& adj, bool beams
       Vec3 f, t;
       for (std::uint32_t s = nbr_offset_[mi]; s < nbr_offset_[mi + 1]; ++s) {
         const std::uint32_t j = nbr_[s];
+        // A bonded pair adds nothing, so testing the bond first skips its force evaluation
+        // without changing any sum.
+        if (bonded_now(m, adj, s, i, j, true)) continue;
         const PairLoad l = pair_load(p, params_, i, j);
-        if (!l.touching || bonded(m, adj, i, j)) continue;
+        if (!l.touching) continue;
         f += l.force_i;
         t += l.torque_i;
         block.dissipated_power_W += l.power_W;
@@ -158,13 +247,16 @@ ContactStepStats Contacts::add_forces(Model& m, const Adjacency& adj, bool beams
 
 double Contacts::elastic_energy(const Model& m, const Adjacency& adj) const {
   const std::size_t nm = members_.size();
+  // Called between steps, possibly right after a compaction renumbered the beams.
+  const bool current = bonds_current(m.beams);
   return 0.5 * blocked_sum(nm, [&](std::size_t m0, std::size_t m1) {
            double e = 0;
            for (std::size_t mi = m0; mi < m1; ++mi) {
              const std::uint32_t i = members_[mi];
              for (std::uint32_t s = nbr_offset_[mi]; s < nbr_offset_[mi + 1]; ++s) {
+               if (bonded_now(m, adj, s, i, nbr_[s], current)) continue;
                const PairLoad l = pair_load(m.particles, params_, i, nbr_[s]);
-               if (l.touching && !bonded(m, adj, i, nbr_[s])) e += l.energy_J;
+               if (l.touching) e += l.energy_J;
              }
            }
            return e;

@@ -4,10 +4,16 @@
 // friction. Only contact candidates (particles that lost a beam or sit on a free surface) are
 // searched; each candidate gathers the force on itself from each neighbour, so no force is
 // scattered and the sums are in a fixed order.
+//
+// Every part of a step runs in fixed blocks (engine/kernel/parallel.h), so the neighbour lists,
+// their order and every sum are the same for any thread count. Each list entry remembers the beam
+// that joined the pair when the list was built: beams only ever break, so a pair unbonded then
+// stays unbonded, and a bonded one is tested with one load of that beam's `intact` flag instead
+// of a walk over both particles' beams; bonded pairs skip the force evaluation altogether.
 #include <cstdint>
 #include <vector>
 
-#include "engine/kernel/cell_list.h"
+#include "engine/kernel/contact_grid.h"
 #include "engine/model/model.h"
 
 namespace brisance {
@@ -37,8 +43,8 @@ class Contacts {
 
   /// Adds contact forces and torques to the particles' accumulators. Rebuilds the candidate
   /// list and Verlet neighbour list when the candidate set changed or a candidate moved more
-  /// than half the skin. Candidates are only ever added when beams break, so the (serial) count
-  /// of tagged particles is redone only when `beams_broke` says this step broke some.
+  /// than half the skin. Candidates are only ever added when beams break, so the count of
+  /// tagged particles is redone only when `beams_broke` says this step broke some.
   ContactStepStats add_forces(Model& m, const Adjacency& adj, bool beams_broke = true);
 
   /// Elastic energy in the current overlaps, J.
@@ -49,16 +55,28 @@ class Contacts {
   std::uint64_t rebuilds() const { return rebuilds_; }
 
  private:
+  /// Entry marks in bond_: no intact beam joined the pair at the build, or more than one did.
+  static constexpr std::uint32_t kNoBond = UINT32_MAX, kManyBonds = UINT32_MAX - 1;
+
   bool needs_rebuild(const ParticleStore& p, bool beams_broke) const;
-  void rebuild(const ParticleStore& p);
-  static bool bonded(const Model& m, const Adjacency& adj, std::uint32_t i, std::uint32_t j);
+  void rebuild(const Model& m, const Adjacency& adj);
+  /// Beam ids in bond_ refer to the store as it was; compaction renumbers the beams (and only
+  /// it shrinks the store), so the ids are looked up again when the size moved.
+  bool bonds_current(const BeamStore& b) const { return bonds_beam_count_ == b.size(); }
+  void refresh_bonds(const Model& m, const Adjacency& adj);
+  bool bonded_now(const Model& m, const Adjacency& adj, std::size_t entry, std::uint32_t i,
+                  std::uint32_t j, bool bonds_current) const;
 
   ContactParameters params_;
   double skin_m_;
   std::vector<std::uint32_t> members_;
   std::vector<double> ref_x_, ref_y_, ref_z_;  ///< member positions at the last build
   std::vector<std::uint32_t> nbr_offset_, nbr_;
-  CellList cells_;
+  std::vector<std::uint32_t> bond_;  ///< per entry of nbr_: the joining beam, or a mark
+  std::size_t bonds_beam_count_ = SIZE_MAX;
+  ContactGrid grid_;
+  std::vector<std::vector<std::uint32_t>> block_nbr_;  ///< scratch: each block's entries
+  std::vector<std::uint32_t> block_count_;             ///< scratch: candidates per block
   std::uint64_t rebuilds_ = 0;
   std::size_t tagged_at_build_ = SIZE_MAX;
 };
