@@ -70,13 +70,16 @@ std::size_t count_candidates(const ParticleStore& p) {
       kTagBlock);
 }
 
-/// The intact beam joining i and j (owned by whichever is its i end), kNone if there is none,
-/// kMany if there are several.
+/// The intact beam joining i and j, kNone if there is none, kMany if there are several. A beam is
+/// owned by its i end; BeamStore keeps i < j (add, renumber), so when `ends_ordered` says the
+/// store holds to that, only the smaller id's beams need a look.
 std::uint32_t joining_beam(const BeamStore& b, const Adjacency& adj, std::uint32_t i,
-                           std::uint32_t j, std::uint32_t kNone, std::uint32_t kMany) {
+                           std::uint32_t j, bool ends_ordered, std::uint32_t kNone,
+                           std::uint32_t kMany) {
   std::uint32_t found = kNone;
   for (int side = 0; side < 2; ++side) {
     const std::uint32_t owner = side ? j : i, other = side ? i : j;
+    if (ends_ordered && owner > other) continue;
     for (std::uint32_t x = adj.first[owner]; x < adj.first[owner + 1]; ++x) {
       const std::uint32_t k = adj.owned_beam(x);
       if (b.j[k] != other || !b.intact[k]) continue;
@@ -85,6 +88,14 @@ std::uint32_t joining_beam(const BeamStore& b, const Adjacency& adj, std::uint32
     }
   }
   return found;
+}
+
+bool ends_ordered(const BeamStore& b) {
+  return !blocked_reduce<AnyFlag>(b.size(), [&](std::size_t k0, std::size_t k1) {
+            AnyFlag reversed;
+            for (std::size_t k = k0; k < k1; ++k) reversed.set = reversed.set || b.i[k] >= b.j[k];
+            return reversed;
+          }).set;
 }
 }  // namespace
 
@@ -176,28 +187,32 @@ void Contacts::rebuild(const Model& model, const Adjacency& adj) {
   for (std::size_t m = 0; m < nm; ++m) nbr_offset_[m + 1] += nbr_offset_[m];
   nbr_.resize(nbr_offset_.back());
   bond_.resize(nbr_.size());
-  const BeamStore& beams = model.beams;
+  if (!bonds_current(model.beams)) beam_ends_ordered_ = ends_ordered(model.beams);
+  const bool ordered = beam_ends_ordered_;
   for_blocks(
       nm,
       [&](std::size_t m0, std::size_t m1) {
         const std::vector<std::uint32_t>& in = block_nbr_[m0 / kSearchBlock];
         std::copy(in.begin(), in.end(), nbr_.begin() + nbr_offset_[m0]);
-        for (std::size_t m = m0; m < m1; ++m)
-          for (std::uint32_t s = nbr_offset_[m]; s < nbr_offset_[m + 1]; ++s)
-            bond_[s] = joining_beam(beams, adj, members_[m], nbr_[s], kNoBond, kManyBonds);
+        resolve_bonds(model, adj, m0, m1, ordered);
       },
       kSearchBlock);
-  bonds_beam_count_ = beams.size();
+  bonds_beam_count_ = model.beams.size();
+}
+
+void Contacts::resolve_bonds(const Model& model, const Adjacency& adj, std::size_t m0,
+                             std::size_t m1, bool ordered) {
+  for (std::size_t m = m0; m < m1; ++m)
+    for (std::uint32_t s = nbr_offset_[m]; s < nbr_offset_[m + 1]; ++s)
+      bond_[s] = joining_beam(model.beams, adj, members_[m], nbr_[s], ordered, kNoBond, kManyBonds);
 }
 
 void Contacts::refresh_bonds(const Model& model, const Adjacency& adj) {
+  beam_ends_ordered_ = ends_ordered(model.beams);
+  const bool ordered = beam_ends_ordered_;
   for_blocks(
       members_.size(),
-      [&](std::size_t m0, std::size_t m1) {
-        for (std::size_t m = m0; m < m1; ++m)
-          for (std::uint32_t s = nbr_offset_[m]; s < nbr_offset_[m + 1]; ++s)
-            bond_[s] = joining_beam(model.beams, adj, members_[m], nbr_[s], kNoBond, kManyBonds);
-      },
+      [&](std::size_t m0, std::size_t m1) { resolve_bonds(model, adj, m0, m1, ordered); },
       kSearchBlock);
   bonds_beam_count_ = model.beams.size();
 }

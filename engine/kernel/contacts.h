@@ -64,6 +64,8 @@ class Contacts {
   /// it shrinks the store), so the ids are looked up again when the size moved.
   bool bonds_current(const BeamStore& b) const { return bonds_beam_count_ == b.size(); }
   void refresh_bonds(const Model& m, const Adjacency& adj);
+  void resolve_bonds(const Model& m, const Adjacency& adj, std::size_t m0, std::size_t m1,
+                     bool ends_ordered);
   bool bonded_now(const Model& m, const Adjacency& adj, std::size_t entry, std::uint32_t i,
                   std::uint32_t j, bool bonds_current) const;
 
@@ -74,6 +76,7 @@ class Contacts {
   std::vector<std::uint32_t> nbr_offset_, nbr_;
   std::vector<std::uint32_t> bond_;  ///< per entry of nbr_: the joining beam, or a mark
   std::size_t bonds_beam_count_ = SIZE_MAX;
+  bool beam_ends_ordered_ = false;  ///< every beam has i < j (checked when the store changed)
   ContactGrid grid_;
   std::vector<std::vector<std::uint32_t>> block_nbr_;  ///< scratch: each block's entries
   std::vector<std::uint32_t> block_count_;             ///< scratch: candidates per block

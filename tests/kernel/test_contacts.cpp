@@ -272,3 +272,24 @@ TEST(Contacts, PairJoinedByTwoBeamsStaysBondedUntilBothBreak) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(Contacts, BeamStoredWithReversedEndsStillBonds) {
+  // The store's i < j convention lets the bond lookup read one particle's beams; a store built
+  // around it (ends swapped by hand) must still count as bonded.
+  Model m = brisance::verify::two_particles({1, 0, 0}, 1e-4, brisance::verify::reference_material());
+  brisance::ParticleStore& p = m.particles;
+  p.px[1] = p.px[0] + 0.99e-4;
+  ASSERT_EQ(m.beams.size(), 1u);
+  std::swap(m.beams.i[0], m.beams.j[0]);
+  for (auto& t : p.tag) t |= brisance::tag::lost_beam;
+  brisance::Adjacency adj;
+  adj.build(p.size(), m.beams);
+  brisance::Contacts contacts(parameters(m), kSkin_m);
+  EXPECT_EQ(contacts.add_forces(m, adj, true).active_pairs, 0u);
+  m.beams.intact[0] = 0;
+  EXPECT_EQ(contacts.add_forces(m, adj, true).active_pairs, 1u);
+}
+
+}  // namespace
