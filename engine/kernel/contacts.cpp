@@ -70,24 +70,41 @@ std::size_t count_candidates(const ParticleStore& p) {
       kTagBlock);
 }
 
-/// The intact beam joining i and j, kNone if there is none, kMany if there are several. A beam is
-/// owned by its i end; BeamStore keeps i < j (add, renumber), so when `ends_ordered` says the
-/// store holds to that, only the smaller id's beams need a look.
-std::uint32_t joining_beam(const BeamStore& b, const Adjacency& adj, std::uint32_t i,
-                           std::uint32_t j, bool ends_ordered, std::uint32_t kNone,
-                           std::uint32_t kMany) {
-  std::uint32_t found = kNone;
-  for (int side = 0; side < 2; ++side) {
-    const std::uint32_t owner = side ? j : i, other = side ? i : j;
-    if (ends_ordered && owner > other) continue;
-    for (std::uint32_t x = adj.first[owner]; x < adj.first[owner + 1]; ++x) {
-      const std::uint32_t k = adj.owned_beam(x);
-      if (b.j[k] != other || !b.intact[k]) continue;
+/// Raw views of what the bond lookup reads (the loop is short and runs per list entry, so the
+/// vectors' data pointers are loaded once, not per beam).
+struct BondView {
+  const std::uint32_t* first;
+  const std::uint32_t* order;  ///< nullptr when the owner order is the identity
+  const std::uint32_t* j;
+  const std::uint8_t* intact;
+  BondView(const BeamStore& b, const Adjacency& adj)
+      : first(adj.first.data()),
+        order(adj.order.empty() ? nullptr : adj.order.data()),
+        j(b.j.data()),
+        intact(b.intact.data()) {}
+
+  /// The intact beam that `owner` owns towards `other`; kNone if none, kMany if several.
+  std::uint32_t owned_towards(std::uint32_t owner, std::uint32_t other, std::uint32_t found,
+                              std::uint32_t kNone, std::uint32_t kMany) const {
+    for (std::uint32_t x = first[owner], x1 = first[owner + 1]; x < x1; ++x) {
+      const std::uint32_t k = order ? order[x] : x;
+      if (j[k] != other || !intact[k]) continue;
       if (found != kNone) return kMany;
       found = k;
     }
+    return found;
   }
-  return found;
+};
+
+/// The intact beam joining a and b, kNone if there is none, kMany if there are several. A beam is
+/// owned by its i end; BeamStore keeps i < j (add, renumber), so when `ends_ordered` says the
+/// store holds to that, only the smaller id's beams need a look.
+std::uint32_t joining_beam(const BondView& v, std::uint32_t a, std::uint32_t b, bool ends_ordered,
+                           std::uint32_t kNone, std::uint32_t kMany) {
+  if (ends_ordered) return a < b ? v.owned_towards(a, b, kNone, kNone, kMany)
+                                 : v.owned_towards(b, a, kNone, kNone, kMany);
+  const std::uint32_t found = v.owned_towards(a, b, kNone, kNone, kMany);
+  return found == kMany ? kMany : v.owned_towards(b, a, found, kNone, kMany);
 }
 
 bool ends_ordered(const BeamStore& b) {
@@ -202,9 +219,14 @@ void Contacts::rebuild(const Model& model, const Adjacency& adj) {
 
 void Contacts::resolve_bonds(const Model& model, const Adjacency& adj, std::size_t m0,
                              std::size_t m1, bool ordered) {
-  for (std::size_t m = m0; m < m1; ++m)
-    for (std::uint32_t s = nbr_offset_[m]; s < nbr_offset_[m + 1]; ++s)
-      bond_[s] = joining_beam(model.beams, adj, members_[m], nbr_[s], ordered, kNoBond, kManyBonds);
+  const BondView v(model.beams, adj);
+  const std::uint32_t* const nbr = nbr_.data();
+  std::uint32_t* const bond = bond_.data();
+  for (std::size_t m = m0; m < m1; ++m) {
+    const std::uint32_t i = members_[m];
+    for (std::uint32_t s = nbr_offset_[m], s1 = nbr_offset_[m + 1]; s < s1; ++s)
+      bond[s] = joining_beam(v, i, nbr[s], ordered, kNoBond, kManyBonds);
+  }
 }
 
 void Contacts::refresh_bonds(const Model& model, const Adjacency& adj) {
