@@ -13,3 +13,6 @@ target_link_libraries(sa_driver PRIVATE brisance_engine benchmark::benchmark)
 # brisance's side of bench/peers.sh (the peers' FCC punch problem).
 add_executable(peer_punch ${CMAKE_CURRENT_SOURCE_DIR}/drivers/peer_punch.cpp)
 target_link_libraries(peer_punch PRIVATE brisance_engine)
+# The measured P-wave speed of a packed bar (the beam-width calibration, README).
+add_executable(scene_wave_speed ${CMAKE_CURRENT_SOURCE_DIR}/drivers/scene_wave_speed.cpp)
+target_link_libraries(scene_wave_speed PRIVATE brisance_engine)
