@@ -25,7 +25,7 @@ namespace {
 /// particles; the neighbour search works in blocks of kSearchBlock members (small, so that the
 /// few thousand candidates of a small scene still split over the threads). Neither size changes
 /// a result: both only decide which thread writes which part of an output laid out in order.
-constexpr std::size_t kTagBlock = 16384, kSearchBlock = 512;
+constexpr std::size_t kTagBlock = 16384;
 
 struct AnyFlag {
   bool set = false;
@@ -172,10 +172,10 @@ void Contacts::rebuild(const Model& model, const Adjacency& adj) {
   grid_.build(p, members_, box.lo, box.hi, 2 * box.r_max + skin_m_);
 
   // Neighbour lists: each block of members searches into its own buffer, each member's
-  // neighbours in ascending cell order (the grid's rows), then the buffers are laid end to end
-  // in block order, so the CSR is the same for any thread count.
+  // neighbours in ascending cell order (the grid's rows); the per-member counts are then scanned
+  // in member order, so the CSR is the same for any thread count.
   const std::size_t n_search_blocks = (nm + kSearchBlock - 1) / kSearchBlock;
-  if (block_nbr_.size() < n_search_blocks) block_nbr_.resize(n_search_blocks);
+  block_nbr_.resize(n_search_blocks);
   nbr_offset_.assign(nm + 1, 0);
   const std::uint32_t* const gid = grid_.id();
   const double *const gx = grid_.x(), *const gy = grid_.y(), *const gz = grid_.z(),
@@ -202,17 +202,12 @@ void Contacts::rebuild(const Model& model, const Adjacency& adj) {
       },
       kSearchBlock);
   for (std::size_t m = 0; m < nm; ++m) nbr_offset_[m + 1] += nbr_offset_[m];
-  nbr_.resize(nbr_offset_.back());
-  bond_.resize(nbr_.size());
+  bond_.resize(nbr_offset_.back());
   if (!bonds_current(model.beams)) beam_ends_ordered_ = ends_ordered(model.beams);
   const bool ordered = beam_ends_ordered_;
   for_blocks(
       nm,
-      [&](std::size_t m0, std::size_t m1) {
-        const std::vector<std::uint32_t>& in = block_nbr_[m0 / kSearchBlock];
-        std::copy(in.begin(), in.end(), nbr_.begin() + nbr_offset_[m0]);
-        resolve_bonds(model, adj, m0, m1, ordered);
-      },
+      [&](std::size_t m0, std::size_t m1) { resolve_bonds(model, adj, m0, m1, ordered); },
       kSearchBlock);
   bonds_beam_count_ = model.beams.size();
 }
@@ -220,12 +215,12 @@ void Contacts::rebuild(const Model& model, const Adjacency& adj) {
 void Contacts::resolve_bonds(const Model& model, const Adjacency& adj, std::size_t m0,
                              std::size_t m1, bool ordered) {
   const BondView v(model.beams, adj);
-  const std::uint32_t* const nbr = nbr_.data();
-  std::uint32_t* const bond = bond_.data();
   for (std::size_t m = m0; m < m1; ++m) {
     const std::uint32_t i = members_[m];
-    for (std::uint32_t s = nbr_offset_[m], s1 = nbr_offset_[m + 1]; s < s1; ++s)
-      bond[s] = joining_beam(v, i, nbr[s], ordered, kNoBond, kManyBonds);
+    const std::uint32_t* const nb = neighbours(m);
+    std::uint32_t* const bond = bond_.data() + nbr_offset_[m];
+    for (std::uint32_t e = 0, n = nbr_offset_[m + 1] - nbr_offset_[m]; e < n; ++e)
+      bond[e] = joining_beam(v, i, nb[e], ordered, kNoBond, kManyBonds);
   }
 }
 
@@ -259,8 +254,9 @@ ContactStepStats Contacts::add_forces(Model& m, const Adjacency& adj, bool beams
     for (std::size_t mi = m0; mi < m1; ++mi) {
       const std::uint32_t i = members_[mi];
       Vec3 f, t;
+      const std::uint32_t* const nb = neighbours(mi);
       for (std::uint32_t s = nbr_offset_[mi]; s < nbr_offset_[mi + 1]; ++s) {
-        const std::uint32_t j = nbr_[s];
+        const std::uint32_t j = nb[s - nbr_offset_[mi]];
         // A bonded pair adds nothing, so testing the bond first skips its force evaluation
         // without changing any sum.
         if (bonded_now(m, adj, s, i, j, true)) continue;
@@ -290,9 +286,11 @@ double Contacts::elastic_energy(const Model& m, const Adjacency& adj) const {
            double e = 0;
            for (std::size_t mi = m0; mi < m1; ++mi) {
              const std::uint32_t i = members_[mi];
+             const std::uint32_t* const nb = neighbours(mi);
              for (std::uint32_t s = nbr_offset_[mi]; s < nbr_offset_[mi + 1]; ++s) {
-               if (bonded_now(m, adj, s, i, nbr_[s], current)) continue;
-               const PairLoad l = pair_load(m.particles, params_, i, nbr_[s]);
+               const std::uint32_t j = nb[s - nbr_offset_[mi]];
+               if (bonded_now(m, adj, s, i, j, current)) continue;
+               const PairLoad l = pair_load(m.particles, params_, i, j);
                if (l.touching) e += l.energy_J;
              }
            }

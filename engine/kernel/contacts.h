@@ -55,9 +55,16 @@ class Contacts {
   std::uint64_t rebuilds() const { return rebuilds_; }
 
  private:
+  /// Members per block of the neighbour search (and of its buffers).
+  static constexpr std::size_t kSearchBlock = 512;
   /// Entry marks in bond_: no intact beam joined the pair at the build, or more than one did.
   static constexpr std::uint32_t kNoBond = UINT32_MAX, kManyBonds = UINT32_MAX - 1;
 
+  /// Member m's neighbour ids (nbr_offset_[m+1] − nbr_offset_[m] of them).
+  const std::uint32_t* neighbours(std::size_t m) const {
+    const std::size_t b = m / kSearchBlock;
+    return block_nbr_[b].data() + (nbr_offset_[m] - nbr_offset_[b * kSearchBlock]);
+  }
   bool needs_rebuild(const ParticleStore& p, bool beams_broke) const;
   void rebuild(const Model& m, const Adjacency& adj);
   /// Beam ids in bond_ refer to the store as it was; compaction renumbers the beams (and only
@@ -73,12 +80,15 @@ class Contacts {
   double skin_m_;
   std::vector<std::uint32_t> members_;
   std::vector<double> ref_x_, ref_y_, ref_z_;  ///< member positions at the last build
-  std::vector<std::uint32_t> nbr_offset_, nbr_;
-  std::vector<std::uint32_t> bond_;  ///< per entry of nbr_: the joining beam, or a mark
+  /// Neighbour lists as one CSR over the members: member m's entries are [nbr_offset_[m],
+  /// nbr_offset_[m+1]); their ids live in the buffer of m's search block (block_nbr_), which
+  /// holds the entries of that block's members back to back, so no list is copied or kept twice.
+  std::vector<std::uint32_t> nbr_offset_;
+  std::vector<std::vector<std::uint32_t>> block_nbr_;
+  std::vector<std::uint32_t> bond_;  ///< per entry: the joining beam, or a mark
   std::size_t bonds_beam_count_ = SIZE_MAX;
   bool beam_ends_ordered_ = false;  ///< every beam has i < j (checked when the store changed)
   ContactGrid grid_;
-  std::vector<std::vector<std::uint32_t>> block_nbr_;  ///< scratch: each block's entries
   std::vector<std::uint32_t> block_count_;             ///< scratch: candidates per block
   std::uint64_t rebuilds_ = 0;
   std::size_t tagged_at_build_ = SIZE_MAX;
