@@ -251,10 +251,10 @@ TEST(CrackCubeJob, CrackPressureOnAPlainBoxIsRefused) {
 namespace brisance {
 namespace {
 
-// Paper IV Table IV, reduced: a 2 mm cube (about 8k particles of 0.1 mm; the paper: 3 mm),
-// two packings per confinement (the paper: five), three of the six confinements of the
-// issue. The targets are the paper's: fines exponent within ±0.1 of 5/3 at p0 >= −0.05 and
-// >= 2.1 at p0 = −0.2. bench/speed_accuracy/crack_p0_sweep.sh runs the full sweep.
+// Paper IV Table IV, reduced to three of its nine confinements: the example's 3 mm cube of
+// 0.1 mm particles with the paper's five packings per confinement (the README's crack-cube
+// table, same seeds). The targets are the issue's: fines exponent within ±0.1 of 5/3 at
+// p0 >= −0.05 and >= 2.1 at p0 = −0.2. bench/speed_accuracy/crack_p0_sweep.sh runs all nine.
 TEST(CrackCubeJob, PaperIVTableIVReducedSlow) {
   struct Row {
     double p0, alpha, fine_slope;
@@ -262,10 +262,8 @@ TEST(CrackCubeJob, PaperIVTableIVReducedSlow) {
   std::vector<Row> rows;
   for (const double p0 : {-0.2, 0.0, 0.15}) {
     json job = example();
-    job["scene"]["size_mm"] = 2.0;
-    job["scene"]["crack"]["width_mm"] = 2.0 / 3.0;
     job["load"]["p0"] = p0;
-    job["replicas"] = 2;
+    job["replicas"] = 5;
     const json r = run_job(job, {});
     ASSERT_EQ(r["status"], "succeeded") << p0;
     const json& fit = r["fit"];
