@@ -44,6 +44,7 @@ inline bool load_or_break(Model& m, const PassConstants& c, std::size_t k, bool 
     b.intact[k] = 0;
     ++s.newly_broken;
     s.broken_energy_J += beam_energy_J(d, L0, stiff);
+    s.broken_power_W += beam_power_W(p, b.i[k], b.j[k], beam_loads(d, L0, stiff));
     const double overlap = p.radius[b.i[k]] + p.radius[b.j[k]] - d.length;
     if (overlap > 0) s.contact_onset_J += 0.5 * contact_stiffness_N_m * overlap * overlap;
     return false;
@@ -121,7 +122,9 @@ BeamPassStats beam_pass(Model& m, const Adjacency& adj, bool allow_fracture,
             ++s.newly_broken;
             const BeamDeformation d = beam_deformation(p, b, k);
             const double L0 = b.rest_length[k];
-            s.broken_energy_J += beam_energy_J(d, L0, c.stiffness(b, k, L0));
+            const BeamStiffness stiff = c.stiffness(b, k, L0);
+            s.broken_energy_J += beam_energy_J(d, L0, stiff);
+            s.broken_power_W += beam_power_W(p, i, j, beam_loads(d, L0, stiff));
             const double overlap = p.radius[i] + p.radius[j] - d.length;
             if (overlap > 0) s.contact_onset_J += 0.5 * contact_stiffness_N_m * overlap * overlap;
           }

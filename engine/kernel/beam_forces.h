@@ -92,6 +92,15 @@ inline BeamLoads beam_loads(const BeamDeformation& d, double L0, const BeamStiff
   return out;
 }
 
+/// Power of beam loads `l` on its ends i (force_i, torque_i) and j (−force_i, torque_j), W.
+inline double beam_power_W(const ParticleStore& p, std::uint32_t i, std::uint32_t j,
+                           const BeamLoads& l) {
+  return l.force_i.x * (p.vx[i] - p.vx[j]) + l.force_i.y * (p.vy[i] - p.vy[j]) +
+         l.force_i.z * (p.vz[i] - p.vz[j]) + l.torque_i.x * p.wx[i] + l.torque_i.y * p.wy[i] +
+         l.torque_i.z * p.wz[i] + l.torque_j.x * p.wx[j] + l.torque_j.y * p.wy[j] +
+         l.torque_j.z * p.wz[j];
+}
+
 /// Elastic energy of the beam: ½αΔL² + (EI/L0)(2θi² + 2θi·θj + 2θj²) + ½ζφ².
 inline double beam_energy_J(const BeamDeformation& d, double L0, const BeamStiffness& k) {
   const double stretch = d.length - L0;
@@ -116,10 +125,16 @@ struct BeamPassStats {
   /// Contact energy ½ k_n δ² that the newly broken pairs hold at once because they overlap:
   /// the contact takes over where the beam left, so this energy enters the model at the break.
   double contact_onset_J = 0;
+  /// Power F·v + T·ω the newly broken beams' loads would deliver to their ends at the break
+  /// (velocities at the half step). A beam that breaks at x_{n+1} pushed only during the first
+  /// half of the last step, so its booked energy is U(x_{n+1}) + ½Δt·P: without that term
+  /// every break creates ½Δt·|P| (an O(Δt) balance error that grew to 10 % in mild expansions).
+  double broken_power_W = 0;
   BeamPassStats& operator+=(const BeamPassStats& o) {
     newly_broken += o.newly_broken;
     broken_energy_J += o.broken_energy_J;
     contact_onset_J += o.contact_onset_J;
+    broken_power_W += o.broken_power_W;
     return *this;
   }
 };

@@ -35,7 +35,7 @@ void Simulation::compute_forces() {
   contact_onset_J_ += s.contact_onset_J;
   broken_total_ += s.newly_broken;
   broken_since_compact_ += s.newly_broken;
-  broken_energy_J_ += s.broken_energy_J;
+  broken_energy_J_ += s.broken_energy_J + 0.5 * settings_.dt_s * s.broken_power_W;
   double power = 0;
   if (settings_.contacts)
     power = contacts_.add_forces(model_, adj_, s.newly_broken > 0).dissipated_power_W;

@@ -61,3 +61,30 @@ TEST(EnergyAccounts, DivergenceIsCaughtNotGrownInto) {
 }
 
 }  // namespace
+
+namespace {
+
+// A beam snapping while its ends fly apart: it pushed during only the first half of the step
+// in which it broke, so booking its energy at the break alone would create ½Δt·|F·v| (here
+// a tenth of the energy). With the half-step correction the balance closes to O(Δt²).
+TEST(EnergyAccounts, BeamBreakingInMotionClosesTheBalance) {
+  for (const double v_m_s : {2.5, 3.5}) {  // the beam stops pairs slower than ≈ 1.7 m/s
+    Model m = verify::two_particles({1, 0, 0}, 1e-4, verify::reference_material());
+    m.particles.vx[0] = -0.5 * v_m_s;
+    m.particles.vx[1] = 0.5 * v_m_s;
+    // A small step, so that the beam breaks several steps into the stretch (at 0.5 Δt_crit it
+    // snaps in the first step, where the correction makes its booked energy exactly zero).
+    Simulation sim(m, {.dt_s = 0.05 * dt_crit(m), .fracture = true, .contacts = false});
+    sim.start();
+    const double e0 = sim.energy().total_J();
+    for (int s = 0; s < 2000 && sim.broken_beams() == 0; ++s) sim.step();
+    ASSERT_EQ(sim.broken_beams(), 1u) << "v = " << v_m_s;
+    for (int s = 0; s < 10; ++s) sim.step();
+    const EnergyAccount e = sim.energy();
+    EXPECT_GT(e.broken_beams_J, 0.1 * e0) << "the beam held a real share of the energy";
+    EXPECT_LT(e.balance_error, 0.01) << "v = " << v_m_s << ": broken " << e.broken_beams_J
+                                     << " J of " << e0 << " J";
+  }
+}
+
+}  // namespace
