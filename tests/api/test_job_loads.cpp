@@ -155,11 +155,12 @@ TEST(JobLoads, TinyInflationAndGrindingJobsFracture) {
     job["scene"]["particle_diameter_mm"] = 2;
     job["analysis"]["fit"] = "none";
     // Quasi-statically the body force breaks beams once rho·a·R ≈ E·strain_threshold: a 12 mm
-    // radius needs 3x the acceleration of the example's 35 mm, and 30 µs are short: rates 50x.
+    // radius needs 3x the acceleration of the example's 35 mm, and 45 µs are short: rates 50x
+    // (grinding at 1e11: 4 fragments at 30 µs, 79 at 45 µs, 359 at 60 µs).
     for (const char* rate :
          {"inflation_rate_N_per_kg_s", "axial_rate_N_per_kg_s", "tangential_rate_N_per_kg_s"})
       if (job["load"].contains(rate)) job["load"][rate] = 1e11;
-    job["run"]["t_end_us"] = 30;
+    job["run"]["t_end_us"] = 45;
     const json result = run_job(job, {});
     EXPECT_EQ(result["status"], "succeeded") << kind;
     EXPECT_GT(result["broken_beams"].get<std::uint64_t>(), 0u) << kind;

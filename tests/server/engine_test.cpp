@@ -19,7 +19,7 @@ json engine_job(const std::string& name, double size_mm, double t_end_us) {
           {"seed", 5},
           {"scene", {{"kind", "box"}, {"size_mm", {size_mm, size_mm, size_mm}},
                      {"particle_diameter_mm", 0.1}, {"packing", "fcc"}}},
-          {"load", {{"kind", "expansion"}, {"strain_rate_per_s", 2000.0}}},
+          {"load", {{"kind", "expansion"}, {"strain_rate_per_s", 3000.0}}},
           {"run", {{"t_end_us", t_end_us}, {"progress_interval_s", 0.2}}}};
 }
 
@@ -99,7 +99,7 @@ TEST(ServiceCrash, KillNineWhileRunningThenRestartCompletesWithExactlyOneResult)
     ASSERT_GT(first.port(), 0) << "brisance serve did not start; see " << log1;
     httplib::Client c("127.0.0.1", first.port());
     c.set_read_timeout(30);
-    id = submit(c, engine_job("crash-test", 1.0, 30.0));
+    id = submit(c, engine_job("crash-test", 1.0, 100.0));
     ASSERT_GT(id, 0);
     // Kill once the run has reported progress, i.e. well inside the simulation.
     json seen;
@@ -149,7 +149,7 @@ TEST(ServiceCrash, SigtermRequeuesARunningJobWithoutSpendingAnAttempt) {
   ASSERT_GT(srv.port(), 0) << "brisance serve did not start; see " << log;
   httplib::Client c("127.0.0.1", srv.port());
   c.set_read_timeout(30);
-  std::int64_t id = submit(c, engine_job("term-test", 1.0, 30.0));
+  std::int64_t id = submit(c, engine_job("term-test", 1.0, 100.0));
   ASSERT_TRUE(eventually([&] {
     json st = get_json(c, "/v1/jobs/" + std::to_string(id));
     return st.is_object() && st["state"] == "running" && st["progress"].get<double>() > 0;
