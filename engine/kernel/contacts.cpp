@@ -248,9 +248,12 @@ ContactStepStats Contacts::add_forces(Model& m, const Adjacency& adj, bool beams
   ParticleStore& p = m.particles;
   if (needs_rebuild(p, beams_broke)) rebuild(m, adj);
   if (!bonds_current(m.beams)) refresh_bonds(m, adj);
+  dissipative_.resize((members_.size() + kBlock - 1) / kBlock);
   ContactStepStats s = blocked_reduce<ContactStepStats>(members_.size(), [&](std::size_t m0,
                                                                              std::size_t m1) {
     ContactStepStats block;
+    std::vector<DissipativeLoad>& held = dissipative_[m0 / kBlock];
+    held.clear();
     for (std::size_t mi = m0; mi < m1; ++mi) {
       const std::uint32_t i = members_[mi];
       Vec3 f, t;
@@ -266,6 +269,7 @@ ContactStepStats Contacts::add_forces(Model& m, const Adjacency& adj, bool beams
         t += l.torque_i;
         block.dissipated_power_W += l.power_W;
         ++block.active_pairs;
+        if (l.power_W != 0) held.push_back({i, j, l.normal, l.dissipative_force_i});
       }
       p.fx[i] += f.x; p.fy[i] += f.y; p.fz[i] += f.z;
       p.tx[i] += t.x; p.ty[i] += t.y; p.tz[i] += t.z;
@@ -276,6 +280,24 @@ ContactStepStats Contacts::add_forces(Model& m, const Adjacency& adj, bool beams
   s.dissipated_power_W *= 0.5;
   s.active_pairs /= 2;
   return s;
+}
+
+double Contacts::dissipative_power_W(const ParticleStore& p) const {
+  return 0.5 * blocked_sum(
+                   dissipative_.size(),
+                   [&](std::size_t b0, std::size_t b1) {
+                     double s = 0;
+                     for (std::size_t b = b0; b < b1; ++b)
+                       for (const DissipativeLoad& d : dissipative_[b]) {
+                         const Vec3 n = d.normal;
+                         const Vec3 vrel = p.velocity(d.j) - p.velocity(d.i) -
+                                           cross(p.angular_velocity(d.j), p.radius[d.j] * n) -
+                                           cross(p.angular_velocity(d.i), p.radius[d.i] * n);
+                         s += dot(d.force_i, vrel);
+                       }
+                     return s;
+                   },
+                   1);
 }
 
 double Contacts::elastic_energy(const Model& m, const Adjacency& adj) const {

@@ -50,6 +50,13 @@ class Contacts {
   /// Elastic energy in the current overlaps, J.
   double elastic_energy(const Model& m, const Adjacency& adj) const;
 
+  /// Power F_d·v_rel of the dissipative loads (dashpot and friction) added by the last
+  /// add_forces, at the particles' present velocities, each pair once, W. The leapfrog applies
+  /// those loads in two half kicks, and a kick's work is exactly its impulse times the mean of
+  /// the velocities before and after it; sampled at those velocities (Simulation does), the
+  /// dissipated energy is booked exactly instead of to O(Δt) per collision.
+  double dissipative_power_W(const ParticleStore& p) const;
+
   std::size_t candidates() const { return members_.size(); }
   const ContactParameters& parameters() const { return params_; }
   std::uint64_t rebuilds() const { return rebuilds_; }
@@ -75,6 +82,13 @@ class Contacts {
                      bool ends_ordered);
   bool bonded_now(const Model& m, const Adjacency& adj, std::size_t entry, std::uint32_t i,
                   std::uint32_t j, bool bonds_current) const;
+
+  /// One side of a touching, unbonded pair as last evaluated (each pair appears twice).
+  struct DissipativeLoad {
+    std::uint32_t i, j;
+    Vec3 normal, force_i;
+  };
+  std::vector<std::vector<DissipativeLoad>> dissipative_;  ///< per kBlock block of members
 
   ContactParameters params_;
   double skin_m_;

@@ -36,11 +36,17 @@ void Simulation::compute_forces() {
   broken_total_ += s.newly_broken;
   broken_since_compact_ += s.newly_broken;
   broken_energy_J_ += s.broken_energy_J + 0.5 * settings_.dt_s * s.broken_power_W;
-  double power = 0;
-  if (settings_.contacts)
-    power = contacts_.add_forces(model_, adj_, s.newly_broken > 0).dissipated_power_W;
-  if (started_) contact_dissipated_J_ += 0.5 * (last_contact_power_W_ + power) * settings_.dt_s;
-  last_contact_power_W_ = power;
+  if (settings_.contacts) {
+    const double h = settings_.dt_s;
+    // The loads of the last evaluation just had their first half kick (full step → now).
+    if (started_)
+      contact_dissipated_J_ +=
+          0.25 * h * (contact_power_full_step_W_ + contacts_.dissipative_power_W(model_.particles));
+    contact_power_at_eval_W_ =
+        contacts_.add_forces(model_, adj_, s.newly_broken > 0).dissipated_power_W;
+    // At start() the velocities are full-step ones: the first kick starts from them.
+    if (!started_) contact_power_full_step_W_ = contact_power_at_eval_W_;
+  }
   for (auto& l : loads_) l->apply(time_s_, model_.particles);
 }
 
@@ -151,6 +157,12 @@ void Simulation::step() {
   ++steps_;
   compute_forces();
   damping_dissipated_J_ += kick(-1);
+  if (settings_.contacts) {
+    // The new loads' second half kick (now → full step); see Contacts::dissipative_power_W.
+    contact_power_full_step_W_ = contacts_.dissipative_power_W(model_.particles);
+    contact_dissipated_J_ +=
+        0.25 * settings_.dt_s * (contact_power_at_eval_W_ + contact_power_full_step_W_);
+  }
   // Compaction renumbers beams, so it happens between steps, when no per-beam result is live.
   if (settings_.compact_every_steps > 0 && steps_ % settings_.compact_every_steps == 0 &&
       broken_since_compact_ > 0)

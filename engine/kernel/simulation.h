@@ -66,7 +66,9 @@ class Simulation {
   double contact_dissipated_J_ = 0;
   double broken_energy_J_ = 0;
   double contact_onset_J_ = 0;
-  double last_contact_power_W_ = 0;
+  /// Dissipative contact power of the live loads at the velocities before their half kicks:
+  /// at the last full step (after the second kick), and at the last force evaluation.
+  double contact_power_full_step_W_ = 0, contact_power_at_eval_W_ = 0;
   double initial_total_J_ = 0;
   double energy_scale_J_ = 0;
   bool started_ = false;

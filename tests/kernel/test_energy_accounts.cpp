@@ -88,3 +88,32 @@ TEST(EnergyAccounts, BeamBreakingInMotionClosesTheBalance) {
 }
 
 }  // namespace
+
+namespace {
+
+// An inelastic head-on collision (restitution 0.5): the dashpot's work is booked from each
+// half kick's impulse and the velocities either side of it, so kinetic energy lost equals
+// dissipated energy to O(Δt²) — not to O(Δt) per collision, as a trapezoid of the power
+// sampled at the half-step velocities gives.
+TEST(EnergyAccounts, InelasticCollisionBooksItsDissipation) {
+  Material mat = verify::reference_material();
+  mat.restitution = 0.5;
+  Model m = verify::two_particles({1, 0, 0}, 1e-4, mat);
+  const double dt = 0.1 * dt_crit(m);
+  m.beams.intact[0] = 0;  // two free spheres, 1 µm apart, closing at 1 m/s
+  m.particles.px[1] += 1e-6;
+  m.particles.vx[0] = 0.5;
+  m.particles.vx[1] = -0.5;
+  for (std::uint32_t i : {0u, 1u}) m.particles.tag[i] |= tag::lost_beam;
+  Simulation sim(m, {.dt_s = dt, .fracture = true, .contacts = true});
+  sim.start();
+  const double e0 = sim.energy().total_J();
+  for (int s = 0; s < 20000; ++s) sim.step();
+  const EnergyAccount e = sim.energy();
+  // They met and came apart at restitution × the approach speed.
+  EXPECT_NEAR(m.particles.vx[1] - m.particles.vx[0], 0.5, 0.02);
+  EXPECT_GT(e.contact_dissipated_J, 0.5 * e0);  // 1 − e² = 75 % in theory
+  EXPECT_LT(e.balance_error, 2e-3);
+}
+
+}  // namespace
