@@ -46,9 +46,10 @@ double physical_memory_bytes() {
 /// Peak bytes of a run: particle arrays, beams and the kernel's adjacency (no per-beam
 /// results), contacts' lists, and the scene builder's temporaries (about one more particle set).
 /// Contacts: ~170 B per candidate particle (pair entries with their joining beam, cell-ordered
-/// coordinate copies) plus 8 B per grid cell, counted as if every particle were a candidate.
+/// coordinate copies), 48 B of dissipative load sums and 8 B per grid cell, counted as if every
+/// particle were a candidate.
 double estimate_bytes(const SceneEstimate& e) {
-  constexpr double kContactBytesPerParticle = 170 + 8;
+  constexpr double kContactBytesPerParticle = 170 + 48 + 8;
   const double per_particle = 2.0 * ParticleStore::bytes_per_particle() +
                               Adjacency::bytes_per_particle() + kContactBytesPerParticle;
   const double per_beam = BeamStore::bytes_per_beam() + Adjacency::max_bytes_per_beam();

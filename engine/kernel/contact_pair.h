@@ -14,8 +14,7 @@ namespace brisance {
 
 struct PairLoad {
   Vec3 force_i, torque_i;
-  Vec3 normal;               ///< unit, from i to j
-  Vec3 dissipative_force_i;  ///< the dashpot and friction part of force_i
+  Vec3 dissipative_force_i, dissipative_torque_i;  ///< the dashpot and friction part
   double power_W = 0, energy_J = 0;
   bool touching = false;
 };
@@ -42,7 +41,6 @@ inline PairLoad pair_load(const ParticleStore& p, const ContactParameters& c, st
   // Unclamped linear spring–dashpot: its rebound coefficient is exactly the configured one.
   const double fn = c.stiffness_N_m * overlap - cn * vn;
   out.force_i = -fn * n;
-  out.normal = n;
   out.dissipative_force_i = (cn * vn) * n;
   out.power_W = cn * vn * vn;
   out.energy_J = 0.5 * c.stiffness_N_m * overlap * overlap;
@@ -56,6 +54,7 @@ inline PairLoad pair_load(const ParticleStore& p, const ContactParameters& c, st
       out.force_i += f_t;
       out.dissipative_force_i += f_t;
       out.torque_i = cross(p.radius[i] * n, f_t);
+      out.dissipative_torque_i = out.torque_i;
       out.power_W += ft * vt_norm;
     }
   }

@@ -248,15 +248,13 @@ ContactStepStats Contacts::add_forces(Model& m, const Adjacency& adj, bool beams
   ParticleStore& p = m.particles;
   if (needs_rebuild(p, beams_broke)) rebuild(m, adj);
   if (!bonds_current(m.beams)) refresh_bonds(m, adj);
-  dissipative_.resize((members_.size() + kBlock - 1) / kBlock);
+  for (auto* v : {&dfx_, &dfy_, &dfz_, &dtx_, &dty_, &dtz_}) v->resize(members_.size());
   ContactStepStats s = blocked_reduce<ContactStepStats>(members_.size(), [&](std::size_t m0,
                                                                              std::size_t m1) {
     ContactStepStats block;
-    std::vector<DissipativeLoad>& held = dissipative_[m0 / kBlock];
-    held.clear();
     for (std::size_t mi = m0; mi < m1; ++mi) {
       const std::uint32_t i = members_[mi];
-      Vec3 f, t;
+      Vec3 f, t, fd, td;
       const std::uint32_t* const nb = neighbours(mi);
       for (std::uint32_t s = nbr_offset_[mi]; s < nbr_offset_[mi + 1]; ++s) {
         const std::uint32_t j = nb[s - nbr_offset_[mi]];
@@ -269,10 +267,13 @@ ContactStepStats Contacts::add_forces(Model& m, const Adjacency& adj, bool beams
         t += l.torque_i;
         block.dissipated_power_W += l.power_W;
         ++block.active_pairs;
-        if (l.power_W != 0) held.push_back({i, j, l.normal, l.dissipative_force_i});
+        fd += l.dissipative_force_i;
+        td += l.dissipative_torque_i;
       }
       p.fx[i] += f.x; p.fy[i] += f.y; p.fz[i] += f.z;
       p.tx[i] += t.x; p.ty[i] += t.y; p.tz[i] += t.z;
+      dfx_[mi] = fd.x; dfy_[mi] = fd.y; dfz_[mi] = fd.z;
+      dtx_[mi] = td.x; dty_[mi] = td.y; dtz_[mi] = td.z;
     }
     return block;
   });
@@ -282,22 +283,16 @@ ContactStepStats Contacts::add_forces(Model& m, const Adjacency& adj, bool beams
   return s;
 }
 
-double Contacts::dissipative_power_W(const ParticleStore& p) const {
-  return 0.5 * blocked_sum(
-                   dissipative_.size(),
-                   [&](std::size_t b0, std::size_t b1) {
-                     double s = 0;
-                     for (std::size_t b = b0; b < b1; ++b)
-                       for (const DissipativeLoad& d : dissipative_[b]) {
-                         const Vec3 n = d.normal;
-                         const Vec3 vrel = p.velocity(d.j) - p.velocity(d.i) -
-                                           cross(p.angular_velocity(d.j), p.radius[d.j] * n) -
-                                           cross(p.angular_velocity(d.i), p.radius[d.i] * n);
-                         s += dot(d.force_i, vrel);
-                       }
-                     return s;
-                   },
-                   1);
+double Contacts::dissipative_load_rate(const ParticleStore& p) const {
+  return blocked_sum(dfx_.size(), [&](std::size_t m0, std::size_t m1) {
+    double q = 0;
+    for (std::size_t mi = m0; mi < m1; ++mi) {
+      const std::uint32_t i = members_[mi];
+      q += p.inv_mass[i] * (dfx_[mi] * p.fx[i] + dfy_[mi] * p.fy[i] + dfz_[mi] * p.fz[i]) +
+           p.inv_inertia[i] * (dtx_[mi] * p.tx[i] + dty_[mi] * p.ty[i] + dtz_[mi] * p.tz[i]);
+    }
+    return q;
+  });
 }
 
 double Contacts::elastic_energy(const Model& m, const Adjacency& adj) const {

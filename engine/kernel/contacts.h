@@ -50,12 +50,14 @@ class Contacts {
   /// Elastic energy in the current overlaps, J.
   double elastic_energy(const Model& m, const Adjacency& adj) const;
 
-  /// Power F_d·v_rel of the dissipative loads (dashpot and friction) added by the last
-  /// add_forces, at the particles' present velocities, each pair once, W. The leapfrog applies
-  /// those loads in two half kicks, and a kick's work is exactly its impulse times the mean of
-  /// the velocities before and after it; sampled at those velocities (Simulation does), the
-  /// dissipated energy is booked exactly instead of to O(Δt) per collision.
-  double dissipative_power_W(const ParticleStore& p) const;
+  /// Σ_i S_i·F_i/m_i + T_i·τ_i/I_i over the candidates, W/s: S_i, T_i the dissipative part
+  /// (dashpot, friction) of the contact force and torque on i from the last add_forces, F_i, τ_i
+  /// the particle's total force and torque. The leapfrog applies a load in two half kicks, and
+  /// a kick's work is exactly its impulse times the mean of the velocities before and after
+  /// it; with the power P at the evaluation (half-step velocities) the dissipated work of the
+  /// two kicks is (½Δt·P − ⅛Δt²·Q) and (½Δt·P − ⅜Δt²·Q) for this Q (Simulation books them),
+  /// exact without damping instead of O(Δt) per collision.
+  double dissipative_load_rate(const ParticleStore& p) const;
 
   std::size_t candidates() const { return members_.size(); }
   const ContactParameters& parameters() const { return params_; }
@@ -83,12 +85,8 @@ class Contacts {
   bool bonded_now(const Model& m, const Adjacency& adj, std::size_t entry, std::uint32_t i,
                   std::uint32_t j, bool bonds_current) const;
 
-  /// One side of a touching, unbonded pair as last evaluated (each pair appears twice).
-  struct DissipativeLoad {
-    std::uint32_t i, j;
-    Vec3 normal, force_i;
-  };
-  std::vector<std::vector<DissipativeLoad>> dissipative_;  ///< per kBlock block of members
+  /// Per member: the dissipative part of its contact force and torque (last add_forces).
+  std::vector<double> dfx_, dfy_, dfz_, dtx_, dty_, dtz_;
 
   ContactParameters params_;
   double skin_m_;

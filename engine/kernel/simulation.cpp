@@ -36,18 +36,20 @@ void Simulation::compute_forces() {
   broken_total_ += s.newly_broken;
   broken_since_compact_ += s.newly_broken;
   broken_energy_J_ += s.broken_energy_J + 0.5 * settings_.dt_s * s.broken_power_W;
+  const double h = settings_.dt_s;
   if (settings_.contacts) {
-    const double h = settings_.dt_s;
-    // The loads of the last evaluation just had their first half kick (full step → now).
+    // The last evaluation's loads just had their first half kick; see
+    // Contacts::dissipative_load_rate for the two kicks' shares.
     if (started_)
-      contact_dissipated_J_ +=
-          0.25 * h * (contact_power_full_step_W_ + contacts_.dissipative_power_W(model_.particles));
-    contact_power_at_eval_W_ =
-        contacts_.add_forces(model_, adj_, s.newly_broken > 0).dissipated_power_W;
-    // At start() the velocities are full-step ones: the first kick starts from them.
-    if (!started_) contact_power_full_step_W_ = contact_power_at_eval_W_;
+      contact_dissipated_J_ += 0.5 * h * contact_power_W_ - kick1_rate_weight_ * h * h * contact_rate_;
+    contact_power_W_ = contacts_.add_forces(model_, adj_, s.newly_broken > 0).dissipated_power_W;
   }
   for (auto& l : loads_) l->apply(time_s_, model_.particles);
+  if (settings_.contacts) {
+    contact_rate_ = contacts_.dissipative_load_rate(model_.particles);
+    // At start() the velocities are full-step ones, so the first kick starts from them.
+    kick1_rate_weight_ = started_ ? 3.0 / 8.0 : 1.0 / 8.0;
+  }
 }
 
 void Simulation::start() {
@@ -157,11 +159,9 @@ void Simulation::step() {
   ++steps_;
   compute_forces();
   damping_dissipated_J_ += kick(-1);
-  if (settings_.contacts) {
-    // The new loads' second half kick (now → full step); see Contacts::dissipative_power_W.
-    contact_power_full_step_W_ = contacts_.dissipative_power_W(model_.particles);
-    contact_dissipated_J_ +=
-        0.25 * settings_.dt_s * (contact_power_at_eval_W_ + contact_power_full_step_W_);
+  if (settings_.contacts) {  // the new loads' second half kick
+    const double h = settings_.dt_s;
+    contact_dissipated_J_ += 0.5 * h * contact_power_W_ - 0.125 * h * h * contact_rate_;
   }
   // Compaction renumbers beams, so it happens between steps, when no per-beam result is live.
   if (settings_.compact_every_steps > 0 && steps_ % settings_.compact_every_steps == 0 &&

@@ -66,9 +66,9 @@ class Simulation {
   double contact_dissipated_J_ = 0;
   double broken_energy_J_ = 0;
   double contact_onset_J_ = 0;
-  /// Dissipative contact power of the live loads at the velocities before their half kicks:
-  /// at the last full step (after the second kick), and at the last force evaluation.
-  double contact_power_full_step_W_ = 0, contact_power_at_eval_W_ = 0;
+  /// The live contact loads' dissipated power at their evaluation and their
+  /// Contacts::dissipative_load_rate; the weight of the rate in their first half kick.
+  double contact_power_W_ = 0, contact_rate_ = 0, kick1_rate_weight_ = 0.375;
   double initial_total_J_ = 0;
   double energy_scale_J_ = 0;
   bool started_ = false;
