@@ -10,6 +10,7 @@
 #include "bench/bench_support.h"
 #include "engine/analysis/fit_api.h"
 #include "engine/kernel/cell_list.h"
+#include "engine/kernel/contacts.h"
 
 namespace {
 
@@ -56,6 +57,32 @@ void BM_CellListRebuild(benchmark::State& state) {
   state.counters["cells"] = static_cast<double>(cells.cell_count());
 }
 
+// What a fracturing run pays whenever a particle becomes a contact candidate (the quickstart:
+// on a third of its steps) and the steady step never shows: a fresh Contacts per iteration, so
+// each add_forces collects the candidates, builds the cell grid, searches the neighbours, finds
+// the joining beams and then evaluates the pair forces once. Broken lattice, 1 and 2 threads.
+// Bytes: a floor (each candidate's position and id read once); the search reads more.
+void BM_ContactRebuild(benchmark::State& state) {
+  const int threads = static_cast<int>(state.range(1));
+  Model m = bench::broken_fcc(static_cast<int>(state.range(0)));
+  omp_set_num_threads(threads);
+  Adjacency adj;
+  adj.build(m.particles.size(), m.beams);
+  const double d_m = 2 * m.particles.radius[0];
+  const ContactParameters params = ContactParameters::from(m.material, d_m);
+  std::size_t candidates = 0;
+  for (auto _ : state) {
+    Contacts contacts(params, 0.2 * d_m);
+    benchmark::DoNotOptimize(contacts.add_forces(m, adj, true));
+    candidates = contacts.candidates();
+    benchmark::ClobberMemory();
+  }
+  bench::report_throughput(state, static_cast<double>(m.particles.size()),
+                           3 * bench::elem(m.particles.px) + sizeof(std::uint32_t), threads,
+                           "particles_per_s");
+  state.counters["contact_candidates"] = static_cast<double>(candidates);
+}
+
 void BM_LabelFragments(benchmark::State& state) {
   // With the broken beams kept in place, flagged broken, as the labelling sees them at the end.
   Model m = bench::intact_fcc(static_cast<int>(state.range(0)));
@@ -85,6 +112,9 @@ BENCHMARK(BM_BeamForces)
     ->Args({29, 1})->Args({29, 2})->Args({63, 1})->Args({63, 2})
     ->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(1.0);
 BENCHMARK(BM_CellListRebuild)->Arg(29)->Arg(63)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_ContactRebuild)
+    ->Args({29, 1})->Args({29, 2})->Args({63, 1})->Args({63, 2})
+    ->Unit(benchmark::kMillisecond)->UseRealTime();
 // Second argument: 0 intact (one fragment), 1 with 30 % of the beams broken.
 BENCHMARK(BM_LabelFragments)
     ->Args({29, 0})->Args({29, 1})->Args({63, 1})->Unit(benchmark::kMillisecond)->UseRealTime();
