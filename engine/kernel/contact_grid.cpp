@@ -1,7 +1,5 @@
 #include "engine/kernel/contact_grid.h"
 
-#include <cmath>
-
 #include "engine/kernel/parallel.h"
 
 namespace brisance {
@@ -12,32 +10,16 @@ void ContactGrid::build(const ParticleStore& p, const std::vector<std::uint32_t>
   if (nm == 0) {
     start_.assign(1, 0);
     id_.clear();
-    dims_[0] = dims_[1] = dims_[2] = 0;
+    geom_.clear();
     return;
   }
-  // Cap the grid so a scattered cloud of fragments cannot make the cell array explode: the
-  // cells then grow, which costs time but never correctness. (CellList's rule, kept exactly.)
-  constexpr double kMaxCells = 1 << 24;
-  double cell = cell_size_m;
-  for (;;) {
-    double cells = 1;
-    for (int a = 0; a < 3; ++a) cells *= std::floor((hi[a] - lo[a]) / cell) + 1;
-    if (cells <= kMaxCells) break;
-    cell *= 1.5;
-  }
-  inv_cell_ = 1.0 / cell;
-  for (int a = 0; a < 3; ++a) {
-    origin_[a] = lo[a];
-    dims_[a] = static_cast<int>(std::floor((hi[a] - lo[a]) * inv_cell_)) + 1;
-  }
-  const std::size_t ncells = static_cast<std::size_t>(dims_[0]) * dims_[1] * dims_[2];
+  geom_.fit(lo, hi, cell_size_m);
+  const std::size_t ncells = geom_.cell_count();
   cell_of_.resize(nm);
   for_blocks(nm, [&](std::size_t m0, std::size_t m1) {
     for (std::size_t m = m0; m < m1; ++m) {
       const std::uint32_t i = members[m];
-      cell_of_[m] = static_cast<std::uint32_t>(
-          (static_cast<std::size_t>(coord(p.pz[i], 2)) * dims_[1] + coord(p.py[i], 1)) * dims_[0] +
-          coord(p.px[i], 0));
+      cell_of_[m] = static_cast<std::uint32_t>(geom_.cell_of(p.px[i], p.py[i], p.pz[i]));
     }
   });
   // Counting sort, stable in member order. Serial: one increment per member and one add per

@@ -1,13 +1,13 @@
 #pragma once
 // Cell grid over the contact candidates, for the Verlet-list build (DESIGN §3.4). Its geometry is
-// CellList's (origin at the members' lower corner, cubic cells of at least the cut, the grid
-// capped at 2^24 cells by growing the cells), so a search visits the same neighbours in the same
-// order: ascending cell index, then ascending particle id. Unlike CellList it keeps copies of the
+// CellList's (CellGeometry), so a search visits the same neighbours in the same order: ascending
+// cell index, then ascending particle id. Unlike CellList it keeps copies of the
 // members' positions and radii in cell order, and hands out each row of three neighbouring cells
 // as one contiguous range, so the search streams arrays instead of chasing particle ids.
 #include <cstdint>
 #include <vector>
 
+#include "engine/kernel/cell_geometry.h"
 #include "engine/model/particle_store.h"
 
 namespace brisance {
@@ -24,13 +24,14 @@ class ContactGrid {
   template <class F>
   void for_each_row_near(double x, double y, double z, F&& f) const {
     if (start_.size() < 2) return;
-    const int cx = coord(x, 0), cy = coord(y, 1), cz = coord(z, 2);
-    const int x0 = cx > 0 ? cx - 1 : 0, x1 = cx + 1 < dims_[0] ? cx + 1 : dims_[0] - 1;
+    const int* dims = geom_.dims;
+    const int cx = geom_.coord(x, 0), cy = geom_.coord(y, 1), cz = geom_.coord(z, 2);
+    const int x0 = cx > 0 ? cx - 1 : 0, x1 = cx + 1 < dims[0] ? cx + 1 : dims[0] - 1;
     for (int iz = cz - 1; iz <= cz + 1; ++iz) {
-      if (iz < 0 || iz >= dims_[2]) continue;
+      if (iz < 0 || iz >= dims[2]) continue;
       for (int iy = cy - 1; iy <= cy + 1; ++iy) {
-        if (iy < 0 || iy >= dims_[1]) continue;
-        const std::size_t row = (static_cast<std::size_t>(iz) * dims_[1] + iy) * dims_[0];
+        if (iy < 0 || iy >= dims[1]) continue;
+        const std::size_t row = geom_.cell(0, iy, iz);
         f(start_[row + x0], start_[row + x1 + 1]);
       }
     }
@@ -45,13 +46,7 @@ class ContactGrid {
   std::size_t cell_count() const { return start_.empty() ? 0 : start_.size() - 1; }
 
  private:
-  int coord(double v, int axis) const {
-    const int c = static_cast<int>((v - origin_[axis]) * inv_cell_);
-    return c < 0 ? 0 : (c >= dims_[axis] ? dims_[axis] - 1 : c);
-  }
-  double origin_[3] = {0, 0, 0};
-  double inv_cell_ = 1;
-  int dims_[3] = {0, 0, 0};
+  CellGeometry geom_;
   std::vector<std::uint32_t> start_;    ///< exclusive scan of counts, size cells+1
   std::vector<std::uint32_t> cell_of_;  ///< scratch: cell of each member
   std::vector<std::uint32_t> fill_;     ///< scratch: next free slot of each cell
