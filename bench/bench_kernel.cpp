@@ -1,6 +1,6 @@
 // The kernel's passes alone: the beam pass (deformation, fracture test, loads of every intact
-// beam), the cell-list rebuild of the contact search, and fragment labelling (union-find over the
-// intact beams). Each reports particles/s (a "particle-step" is one pass over one particle),
+// beam), the cell-grid build and the full rebuild of the contact search, and fragment labelling
+// (union-find over the intact beams). Each reports particles/s (a "particle-step" is one pass over one particle),
 // the bytes one particle's share of the pass streams, and achieved / triad bandwidth.
 #include <benchmark/benchmark.h>
 #include <omp.h>
@@ -9,7 +9,7 @@
 
 #include "bench/bench_support.h"
 #include "engine/analysis/fit_api.h"
-#include "engine/kernel/cell_list.h"
+#include "engine/kernel/contact_grid.h"
 #include "engine/kernel/contacts.h"
 
 namespace {
@@ -36,25 +36,32 @@ void BM_BeamForces(benchmark::State& state) {
       benchmark::Counter::kIsRate);
 }
 
-// Serial, as in the kernel: count → exclusive scan → fill over all particles (in the 30 %
-// broken lattice almost every particle is a candidate). Cell side 1.2 d = diameter + skin.
-void BM_CellListRebuild(benchmark::State& state) {
+// The contact search's cell grid (ContactGrid, as the kernel builds it): cell indices in parallel
+// blocks, the counting sort serially, then the cell-ordered copies of positions and radii, over
+// all particles (in the 30 % broken lattice almost every particle is a candidate). Cell side
+// 1.2 d = diameter + skin; 1 and 2 threads.
+void BM_ContactGridBuild(benchmark::State& state) {
+  const int threads = static_cast<int>(state.range(1));
   Model m = bench::broken_fcc(static_cast<int>(state.range(0)));
+  omp_set_num_threads(threads);
   const ParticleStore& p = m.particles;
   std::vector<std::uint32_t> members(p.size());
   std::iota(members.begin(), members.end(), 0u);
+  const verify::Bounds box = verify::centre_bounds(p);
+  const double lo[3] = {box.lo.x, box.lo.y, box.lo.z}, hi[3] = {box.hi.x, box.hi.y, box.hi.z};
   const double cell_m = 1.2 * 2 * p.radius[0];
-  CellList cells;
+  ContactGrid grid;
   for (auto _ : state) {
-    cells.build(p, members, cell_m);
+    grid.build(p, members, lo, hi, cell_m);
     benchmark::ClobberMemory();
   }
-  // Per member: its position and id read, its cell and slot written; plus the cell offsets.
+  // Per member: its position, radius and id read, its cell, slot, id and four copies written;
+  // plus the cell offsets.
   const double n = static_cast<double>(p.size());
-  const double bytes = 3 * bench::elem(p.px) + 3 * bench::elem(members) +
-                       static_cast<double>(cells.cell_count() + 1) * bench::elem(members) / n;
-  bench::report_throughput(state, n, bytes, 1, "particles_per_s");
-  state.counters["cells"] = static_cast<double>(cells.cell_count());
+  const double bytes = 8 * bench::elem(p.px) + 4 * bench::elem(members) +
+                       static_cast<double>(grid.cell_count() + 1) * bench::elem(members) / n;
+  bench::report_throughput(state, n, bytes, threads, "particles_per_s");
+  state.counters["cells"] = static_cast<double>(grid.cell_count());
 }
 
 // What a fracturing run pays whenever a particle becomes a contact candidate (the quickstart:
@@ -111,7 +118,9 @@ void BM_LabelFragments(benchmark::State& state) {
 BENCHMARK(BM_BeamForces)
     ->Args({29, 1})->Args({29, 2})->Args({63, 1})->Args({63, 2})
     ->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(1.0);
-BENCHMARK(BM_CellListRebuild)->Arg(29)->Arg(63)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_ContactGridBuild)
+    ->Args({29, 1})->Args({29, 2})->Args({63, 1})->Args({63, 2})
+    ->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_ContactRebuild)
     ->Args({29, 1})->Args({29, 2})->Args({63, 1})->Args({63, 2})
     ->Unit(benchmark::kMillisecond)->UseRealTime();
