@@ -30,6 +30,23 @@ struct PassConstants {
   }
 };
 
+/// Marks beam k broken and books what it held: its elastic energy with the half-step power
+/// correction (see BeamPassStats::broken_power_W) and the contact energy of an overlapping pair.
+/// The one bookkeeping of a break, for both the scalar and the chunked pass.
+inline void book_break(Model& m, const BeamStiffness& stiff, const BeamDeformation& d,
+                       std::size_t k, double contact_stiffness_N_m, BeamPassStats& s) {
+  const ParticleStore& p = m.particles;
+  BeamStore& b = m.beams;
+  const std::uint32_t i = b.i[k], j = b.j[k];
+  const double L0 = b.rest_length[k];
+  b.intact[k] = 0;
+  ++s.newly_broken;
+  s.broken_energy_J += beam_energy_J(d, L0, stiff);
+  s.broken_power_W += beam_power_W(p, i, j, beam_loads(d, L0, stiff));
+  const double overlap = p.radius[i] + p.radius[j] - d.length;
+  if (overlap > 0) s.contact_onset_J += 0.5 * contact_stiffness_N_m * overlap * overlap;
+}
+
 /// Tests beam k (intact) for fracture; if it breaks, marks it and books its energies.
 /// Otherwise returns its loads in `l`. One function for both passes and both phases, so the
 /// owner and the incoming side compute bit-identical loads.
@@ -41,12 +58,7 @@ inline bool load_or_break(Model& m, const PassConstants& c, std::size_t k, bool 
   const double L0 = b.rest_length[k];
   const BeamStiffness stiff = c.stiffness(b, k, L0);
   if (allow_fracture && breaks(d, L0, c.kb, c.eps_crit)) {
-    b.intact[k] = 0;
-    ++s.newly_broken;
-    s.broken_energy_J += beam_energy_J(d, L0, stiff);
-    s.broken_power_W += beam_power_W(p, b.i[k], b.j[k], beam_loads(d, L0, stiff));
-    const double overlap = p.radius[b.i[k]] + p.radius[b.j[k]] - d.length;
-    if (overlap > 0) s.contact_onset_J += 0.5 * contact_stiffness_N_m * overlap * overlap;
+    book_break(m, stiff, d, k, contact_stiffness_N_m, s);
     return false;
   }
   l = beam_loads(d, L0, stiff);
@@ -117,17 +129,9 @@ BeamPassStats beam_pass(Model& m, const Adjacency& adj, bool allow_fracture,
         }
         const bool local = std::size_t{j} - p0 < span;  // p0 ≤ j < p1
         if (ch.state[l] != kLaneLoaded) {
-          if (ch.state[l] == kLaneBreaksNow) {
-            b.intact[k] = 0;
-            ++s.newly_broken;
-            const BeamDeformation d = beam_deformation(p, b, k);
-            const double L0 = b.rest_length[k];
-            const BeamStiffness stiff = c.stiffness(b, k, L0);
-            s.broken_energy_J += beam_energy_J(d, L0, stiff);
-            s.broken_power_W += beam_power_W(p, i, j, beam_loads(d, L0, stiff));
-            const double overlap = p.radius[i] + p.radius[j] - d.length;
-            if (overlap > 0) s.contact_onset_J += 0.5 * contact_stiffness_N_m * overlap * overlap;
-          }
+          if (ch.state[l] == kLaneBreaksNow)
+            book_break(m, c.stiffness(b, k, b.rest_length[k]), beam_deformation(p, b, k), k,
+                       contact_stiffness_N_m, s);
           tg[i] |= tag::lost_beam;
           if (local) tg[j] |= tag::lost_beam;
           continue;
