@@ -39,17 +39,16 @@ void Simulation::compute_forces() {
   const double h = settings_.dt_s;
   if (settings_.contacts) {
     // The last evaluation's loads just had their first half kick; see
-    // Contacts::dissipative_load_rate for the two kicks' shares.
-    if (started_)
-      contact_dissipated_J_ += 0.5 * h * contact_power_W_ - kick1_rate_weight_ * h * h * contact_rate_;
+    // Contacts::dissipative_load_rate for the two kicks' shares. The first step's kick starts
+    // from start()'s full-step velocities, hence its smaller weight.
+    if (started_) {
+      const double rate_weight = steps_ == 1 ? 1.0 / 8.0 : 3.0 / 8.0;
+      contact_dissipated_J_ += 0.5 * h * contact_power_W_ - rate_weight * h * h * contact_rate_;
+    }
     contact_power_W_ = contacts_.add_forces(model_, adj_, s.newly_broken > 0).dissipated_power_W;
   }
   for (auto& l : loads_) l->apply(time_s_, model_.particles);
-  if (settings_.contacts) {
-    contact_rate_ = contacts_.dissipative_load_rate(model_.particles);
-    // At start() the velocities are full-step ones, so the first kick starts from them.
-    kick1_rate_weight_ = started_ ? 3.0 / 8.0 : 1.0 / 8.0;
-  }
+  if (settings_.contacts) contact_rate_ = contacts_.dissipative_load_rate(model_.particles);
 }
 
 void Simulation::start() {

@@ -67,8 +67,8 @@ class Simulation {
   double broken_energy_J_ = 0;
   double contact_onset_J_ = 0;
   /// The live contact loads' dissipated power at their evaluation and their
-  /// Contacts::dissipative_load_rate; the weight of the rate in their first half kick.
-  double contact_power_W_ = 0, contact_rate_ = 0, kick1_rate_weight_ = 0.375;
+  /// Contacts::dissipative_load_rate.
+  double contact_power_W_ = 0, contact_rate_ = 0;
   double initial_total_J_ = 0;
   double energy_scale_J_ = 0;
   bool started_ = false;
