@@ -22,10 +22,10 @@
 #include "engine/api/run_job.h"
 #include "engine/io/job_schema.h"
 #include "engine/kernel/simulation.h"
-#include "engine/loads/point_force.h"
 #include "engine/loads/quiet_boundary.h"
 #include "engine/scene/scene_builder.h"
 #include "engine/verify/test_models.h"
+#include "engine/verify/wave_bar.h"
 
 namespace {
 
@@ -85,41 +85,30 @@ int main(int argc, char** argv) {
   for (std::uint32_t i = 0; i < p.size(); ++i)
     if (p.pz[i] < zmin + 0.6 * d_m) face.push_back(i);
   Simulation sim(m, {.dt_s = 0.5 * verify::beam_dt_crit_s(m), .fracture = false, .contacts = false});
-  sim.add_load(std::make_unique<PointForces>(face, [&](double t, std::size_t) {
-    const double s = t < pulse_s ? std::sin(M_PI * t / pulse_s) : 0.0;
-    return Vec3{0, 0, 1e-4 * s * s};
-  }));
+  sim.add_load(verify::sin2_pulse_z(face, 1e-4, pulse_s));
   sim.start();
-  const double zs[2] = {zmin + L / 3, zmin + 2 * L / 3};
-  std::vector<std::uint32_t> station[2];
-  for (int k = 0; k < 2; ++k)
+  verify::PulseArrival::Station station[2];
+  for (int k = 0; k < 2; ++k) {
+    station[k].z_m = zmin + (k + 1) * L / 3;
+    // Open until a pulse at 0.6 × the affine speed has passed, and closed before the far-end
+    // reflection (at the affine speed, an upper bound) comes back.
+    const double z = station[k].z_m - zmin;
+    station[k].window_end_s = std::min(z / (0.6 * c_affine) + pulse_s, (2 * L - z) / c_affine);
     for (std::uint32_t i = 0; i < p.size(); ++i)
-      if (std::abs(p.pz[i] - zs[k]) < 0.5 * d_m && std::abs(p.px[i] - cx) < W / 4 &&
+      if (std::abs(p.pz[i] - station[k].z_m) < 0.5 * d_m && std::abs(p.px[i] - cx) < W / 4 &&
           std::abs(p.py[i] - cy) < W / 4)
-        station[k].push_back(i);
-  if (station[0].empty() || station[1].empty()) {
-    std::fprintf(stderr, "scene_wave_speed: a station is empty; make the bar wider\n");
-    return 2;
-  }
-  // Each station's window: until a pulse at 0.6 × the affine speed has passed it, and before
-  // the far-end reflection (at the affine speed, an upper bound) comes back.
-  double t_window[2];
-  for (int k = 0; k < 2; ++k)
-    t_window[k] = std::min((zs[k] - zmin) / (0.6 * c_affine) + pulse_s,
-                           (2 * L - (zs[k] - zmin)) / c_affine);
-  double sum_tv[2] = {0, 0}, sum_v[2] = {0, 0};
-  while (sim.time_s() < std::max(t_window[0], t_window[1])) {
-    sim.step();
-    for (int k = 0; k < 2; ++k) {
-      if (sim.time_s() > t_window[k]) continue;
-      double v = 0;
-      for (std::uint32_t i : station[k]) v += p.vz[i];
-      v /= station[k].size();
-      sum_tv[k] += sim.time_s() * v;
-      sum_v[k] += v;
+        station[k].particles.push_back(i);
+    if (station[k].particles.empty()) {
+      std::fprintf(stderr, "scene_wave_speed: a station is empty; make the bar wider\n");
+      return 2;
     }
   }
-  const double c = (zs[1] - zs[0]) / (sum_tv[1] / sum_v[1] - sum_tv[0] / sum_v[0]);
+  verify::PulseArrival arrival(std::move(station[0]), std::move(station[1]));
+  while (sim.time_s() < arrival.last_window_end_s()) {
+    sim.step();
+    arrival.sample(sim.time_s(), p);
+  }
+  const double c = arrival.speed_m_s();
   std::printf("packing,beam_width_factor,particles,beams_per_particle,c_affine_m_s,c_measured_m_s,"
               "ratio\n%s,%g,%zu,%.3f,%.0f,%.0f,%.3f\n",
               packing.c_str(), w, p.size(), summary.beams_per_particle, c_affine, c, c / c_affine);

@@ -1,5 +1,6 @@
 #include "engine/verify/wave_bar.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <memory>
@@ -34,40 +35,58 @@ WaveBar wave_bar() {
   return bar;
 }
 
+std::unique_ptr<Load> sin2_pulse_z(std::vector<std::uint32_t> face, double F0_N, double tau_s) {
+  return std::make_unique<PointForces>(std::move(face), [tau_s, F0_N](double t, std::size_t) {
+    const double s = t < tau_s ? std::sin(M_PI * t / tau_s) : 0.0;
+    return Vec3{0, 0, F0_N * s * s};
+  });
+}
+
+void PulseArrival::sample(double t_s, const ParticleStore& p) {
+  for (int s = 0; s < 2; ++s) {
+    if (t_s > station_[s].window_end_s) continue;
+    double v = 0;
+    for (std::uint32_t i : station_[s].particles) v += p.vz[i];
+    v /= station_[s].particles.size();
+    sum_tv_[s] += t_s * v;
+    sum_v_[s] += v;
+  }
+}
+
+double PulseArrival::speed_m_s() const {
+  const double t1 = sum_tv_[0] / sum_v_[0], t2 = sum_tv_[1] / sum_v_[1];
+  return (station_[1].z_m - station_[0].z_m) / (t2 - t1);
+}
+
+double PulseArrival::last_window_end_s() const {
+  return std::max(station_[0].window_end_s, station_[1].window_end_s);
+}
+
 WaveSpeedRun run_wave_bar(WaveBar& bar, double dt_safety, const WaveStepHook& after_step) {
   ParticleStore& p = bar.model.particles;
   const double a = bar.cell_m, zmin = bar.zmin_m, c_ref = bar.c_ref_m_s, tau = bar.pulse_s;
   std::vector<std::uint32_t> face;
   for (std::uint32_t i = 0; i < p.size(); ++i)
     if (p.pz[i] < zmin + 0.25 * a) face.push_back(i);
-  const double F0 = 1e-3;
   WaveSpeedRun run{.dt_s = dt_safety * bar.dt_crit_s};
   Simulation sim(bar.model, {.dt_s = run.dt_s, .fracture = false, .contacts = false});
-  sim.add_load(std::make_unique<PointForces>(face, [tau, F0](double t, std::size_t) {
-    const double s = t < tau ? std::sin(M_PI * t / tau) : 0.0;
-    return Vec3{0, 0, F0 * s * s};
-  }));
-  const double zs[2] = {zmin + 40 * a, zmin + 80 * a};
-  std::vector<std::uint32_t> station[2];
-  for (int s = 0; s < 2; ++s)
+  sim.add_load(sin2_pulse_z(face, 1e-3, tau));
+  // Stations at 40 and 80 cells, each windowed to its incoming pulse, before the far-end
+  // reflection arrives.
+  PulseArrival::Station station[2];
+  for (int s = 0; s < 2; ++s) {
+    station[s].z_m = zmin + (s ? 80 : 40) * a;
+    station[s].window_end_s = (station[s].z_m - zmin) / c_ref + tau + 10 * a / c_ref;
     for (std::uint32_t i = 0; i < p.size(); ++i)
-      if (std::abs(p.pz[i] - zs[s]) < 0.25 * a) station[s].push_back(i);
-  double sum_tv[2] = {0, 0}, sum_v[2] = {0, 0};
-  const double t_stop = (80 * a) / c_ref + tau + 10 * a / c_ref;
+      if (std::abs(p.pz[i] - station[s].z_m) < 0.25 * a) station[s].particles.push_back(i);
+  }
+  PulseArrival arrival(std::move(station[0]), std::move(station[1]));
+  const double t_stop = (80 * a) / c_ref + tau + 10 * a / c_ref;  // the far window's end
   const auto t0 = std::chrono::steady_clock::now();
   sim.start();
   while (sim.time_s() < t_stop) {
     sim.step();
-    for (int s = 0; s < 2; ++s) {
-      // Window each station to its incoming pulse, before the far-end reflection arrives.
-      const double t_end = (zs[s] - zmin) / c_ref + tau + 10 * a / c_ref;
-      if (sim.time_s() > t_end) continue;
-      double v = 0;
-      for (std::uint32_t i : station[s]) v += p.vz[i];
-      v /= station[s].size();
-      sum_tv[s] += sim.time_s() * v;
-      sum_v[s] += v;
-    }
+    arrival.sample(sim.time_s(), p);
     if (after_step && !after_step(sim)) {
       run.stopped = true;
       break;
@@ -79,8 +98,7 @@ WaveSpeedRun run_wave_bar(WaveBar& bar, double dt_safety, const WaveStepHook& af
     run.c_m_s = run.final_balance_error = NAN;
   } else {
     run.final_balance_error = sim.energy().balance_error;
-    const double t1 = sum_tv[0] / sum_v[0], t2 = sum_tv[1] / sum_v[1];
-    run.c_m_s = (zs[1] - zs[0]) / (t2 - t1);
+    run.c_m_s = arrival.speed_m_s();
   }
   return run;
 }

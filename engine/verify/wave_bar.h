@@ -1,9 +1,12 @@
 #pragma once
 // The wave_speed verification problem, reusable: the case (verify_dynamics.cpp) runs it at
 // dt_safety 0.5, the time-step sweep (bench/speed_accuracy/sa_driver.cpp) runs it at many and
-// adds its energy-balance checks through the after-step hook.
+// adds its energy-balance checks through the after-step hook. The pulse and its timing are
+// also used on other bars (bench/drivers/scene_wave_speed.cpp).
 #include <cstdint>
 #include <functional>
+#include <memory>
+#include <vector>
 
 #include "engine/kernel/simulation.h"
 #include "engine/model/model.h"
@@ -26,6 +29,29 @@ WaveBar wave_bar();
 /// Long-wave speed of uniaxial strain along z from the beams' axial springs alone,
 /// c² = Σ_beams k_b Δz_b² / Σ m: exact for w = d (k_n = k_t) with Poisson ratio 0.
 double axial_wave_speed_z_m_s(const Model& m);
+
+/// Force F0·sin²(πt/τ) along +z on each particle of `face` while t < τ.
+std::unique_ptr<Load> sin2_pulse_z(std::vector<std::uint32_t> face, double F0_N, double tau_s);
+
+/// The arrival of a pulse at two stations: each station's mean v_z, summed while its window is
+/// open, gives a velocity-weighted centroid time; the speed is the stations' distance over the
+/// difference of those times.
+class PulseArrival {
+ public:
+  struct Station {
+    std::vector<std::uint32_t> particles;  ///< non-empty
+    double z_m = 0;
+    double window_end_s = 0;  ///< samples after this time are ignored (before its reflection)
+  };
+  PulseArrival(Station near, Station far) : station_{std::move(near), std::move(far)} {}
+  void sample(double t_s, const ParticleStore& p);
+  double speed_m_s() const;
+  double last_window_end_s() const;
+
+ private:
+  Station station_[2];
+  double sum_tv_[2] = {0, 0}, sum_v_[2] = {0, 0};
+};
 
 /// Called after every step; returning false stops the run (no speed is measured then).
 using WaveStepHook = std::function<bool(Simulation&)>;
