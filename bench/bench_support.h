@@ -160,20 +160,8 @@ inline Model broken_fcc(int cells, double fraction = 0.3, double squeeze_strain 
                         std::uint64_t seed = 2026) {
   Model m = intact_fcc(cells);
   std::mt19937_64 rng(seed);
-  std::bernoulli_distribution broken(fraction);
-  BeamStore& b = m.beams;
-  ParticleStore& p = m.particles;
-  for (std::size_t k = 0; k < b.size(); ++k) {
-    if (!broken(rng)) continue;
-    b.intact[k] = 0;
-    p.tag[b.i[k]] |= tag::lost_beam;
-    p.tag[b.j[k]] |= tag::lost_beam;
-  }
-  b.compact();
-  const verify::Bounds box = verify::centre_bounds(p);
-  const Vec3 c = 0.5 * (box.lo + box.hi);
-  for (std::size_t i = 0; i < p.size(); ++i)
-    p.set_position(i, c + (1.0 - squeeze_strain) * (p.position(i) - c));
+  verify::break_beams_at_random(m, fraction, rng);
+  verify::squeeze_about_centre(m, squeeze_strain);
   return m;
 }
 

@@ -29,6 +29,27 @@ Bounds centre_bounds(const ParticleStore& p) {
   return b;
 }
 
+void break_beams_at_random(Model& m, double fraction, std::mt19937_64& rng) {
+  std::bernoulli_distribution broken(fraction);
+  BeamStore& b = m.beams;
+  ParticleStore& p = m.particles;
+  for (std::size_t k = 0; k < b.size(); ++k) {
+    if (!broken(rng)) continue;
+    b.intact[k] = 0;
+    p.tag[b.i[k]] |= tag::lost_beam;
+    p.tag[b.j[k]] |= tag::lost_beam;
+  }
+  b.compact();
+}
+
+void squeeze_about_centre(Model& m, double strain) {
+  ParticleStore& p = m.particles;
+  const Bounds box = centre_bounds(p);
+  const Vec3 c = 0.5 * (box.lo + box.hi);
+  for (std::size_t i = 0; i < p.size(); ++i)
+    p.set_position(i, c + (1.0 - strain) * (p.position(i) - c));
+}
+
 Model two_particles(Vec3 e, double d_m, const Material& mat) {
   Model m;
   m.material = mat;

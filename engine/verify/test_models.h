@@ -2,6 +2,7 @@
 // Small hand-built models for the verification cases: two bonded particles, a chain, and FCC
 // blocks built through the scene builder.
 #include <cstdint>
+#include <random>
 
 #include <nlohmann/json.hpp>
 
@@ -25,6 +26,13 @@ Model fcc_box(Vec3 size_mm, double d_m, const Material& mat, std::uint64_t seed 
 /// FCC box of the given cell counts (cube side a = d√2).
 Model fcc_block(int cells_x, int cells_y, int cells_z, double d_m, const Material& mat,
                 std::uint64_t seed = 1);
+
+/// Breaks each beam with probability `fraction` (draws from `rng`, one per beam), tags both ends
+/// as contact candidates (lost_beam) and compacts the broken beams away.
+void break_beams_at_random(Model& m, double fraction, std::mt19937_64& rng);
+
+/// Moves every particle towards the centre of the centres' bounds by the factor (1 − strain).
+void squeeze_about_centre(Model& m, double strain);
 
 /// Axis-aligned bounds of the particle centres.
 struct Bounds {

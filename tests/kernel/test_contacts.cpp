@@ -30,21 +30,11 @@ Model broken_block(double fraction = 0.3, int cells = 11) {
   mat.restitution = 0.5;
   Model m = verify::fcc_block(cells, cells, cells, 1e-4, mat);
   std::mt19937_64 rng(11);
-  std::bernoulli_distribution broken(fraction);
+  verify::break_beams_at_random(m, fraction, rng);
+  verify::squeeze_about_centre(m, 1e-3);
   std::uniform_real_distribution<double> u(-1, 1);
-  BeamStore& b = m.beams;
   ParticleStore& p = m.particles;
-  for (std::size_t k = 0; k < b.size(); ++k) {
-    if (!broken(rng)) continue;
-    b.intact[k] = 0;
-    p.tag[b.i[k]] |= tag::lost_beam;
-    p.tag[b.j[k]] |= tag::lost_beam;
-  }
-  b.compact();
-  const verify::Bounds box = verify::centre_bounds(p);
-  const Vec3 c = 0.5 * (box.lo + box.hi);
   for (std::size_t i = 0; i < p.size(); ++i) {
-    p.set_position(i, c + (1.0 - 1e-3) * (p.position(i) - c));
     p.vx[i] = u(rng); p.vy[i] = u(rng); p.vz[i] = u(rng);
     p.wx[i] = 1e3 * u(rng); p.wy[i] = 1e3 * u(rng); p.wz[i] = 1e3 * u(rng);
   }

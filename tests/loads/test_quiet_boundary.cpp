@@ -12,6 +12,7 @@
 #include "engine/loads/point_force.h"
 #include "engine/loads/quiet_boundary.h"
 #include "engine/verify/test_models.h"
+#include "engine/verify/wave_bar.h"
 #include "tests/loads/load_fixtures.h"
 
 namespace brisance {
@@ -115,16 +116,9 @@ Reflection run_bar(End end, double layer_depth_m, int cells = 80, int cross = 3,
 
 TEST(QuietBoundary, LatticeSpeedEstimateMatchesTheFccReference) {
   Model m = verify::fcc_block(6, 6, 6, kD, verify::reference_material());
-  double k_dz2 = 0, mass = 0;
-  for (std::size_t b = 0; b < m.beams.size(); ++b) {
-    const double dz = m.beams.rest_length[b] * m.beams.az[b];
-    k_dz2 += beam_stiffness(m.section, m.beams.rest_length[b], m.beams.stiffness_factor[b]).axial *
-             dz * dz;
-  }
-  for (std::size_t i = 0; i < m.particles.size(); ++i) mass += m.particles.mass(i);
   // Equal for w = d (isotropic beams) in the bulk; the free faces' missing beams make the
   // estimate a little low (−2 % for a 3³-cell block, less for larger ones).
-  EXPECT_NEAR(lattice_p_wave_speed_m_s(m) / std::sqrt(k_dz2 / mass), 1.0, 0.015);
+  EXPECT_NEAR(lattice_p_wave_speed_m_s(m) / verify::axial_wave_speed_z_m_s(m), 1.0, 0.015);
 }
 
 TEST(QuietBoundary, FreeEndReflectsTheWholePulseQuietEndAlmostNothing) {
