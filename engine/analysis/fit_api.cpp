@@ -27,6 +27,7 @@ nlohmann::json ns_bins_json(const NsData& d) {
     nlohmann::json b = {{"s", p.s}, {"n", p.n}, {"s_lo", p.s_lo}, {"s_hi", p.s_hi},
                         {"x_lo_mm", p.x_lo_mm}, {"x_hi_mm", p.x_hi_mm}};
     if (p.count) b["count"] = p.count;
+    if (p.suspect >= 0) b["suspect_row"] = d.suspect_rows[p.suspect].line;
     a.push_back(b);
   }
   return a;
@@ -49,11 +50,42 @@ void check_law(const std::string& law) {
                      "fit law '" + law + "' is not one of auto, eq3_1, eq3_2, none");
 }
 
+// The law is fitted without the bins next to a non-monotone sieve row; region point indices
+// are renumbered to match (no region ever holds such a bin).
+void fit_law(nlohmann::json& out, const NsData& d, const FitOptions& o, RegionAnalysis ra) {
+  if (d.suspect_rows.empty()) {
+    out["fit"] = fit_and_select(d, o.law, ra);
+    return;
+  }
+  NsData kept = d;
+  kept.points.clear();
+  std::vector<std::size_t> renumber(d.points.size(), 0);
+  for (std::size_t i = 0; i < d.points.size(); ++i) {
+    renumber[i] = kept.points.size();
+    if (d.points[i].suspect < 0) kept.points.push_back(d.points[i]);
+  }
+  for (Region* r : {&ra.fine, &ra.intermediate, &ra.boulders})
+    for (auto& i : r->points) i = renumber[i];
+  out["fit"] = fit_and_select(kept, o.law, ra);
+}
+
 // Regions, law fit; shared by every entry point.
 void add_fits(nlohmann::json& out, const NsData& d, const FitOptions& o) {
-  const RegionAnalysis ra = analyze_regions(d, o.fine_mm, o.inter_mm);
-  out["regions"] = to_json(ra);
-  out["fit"] = fit_and_select(d, o.law, ra);
+  RegionOptions ro;
+  ro.fine = o.fine_mm;
+  ro.inter = o.inter_mm;
+  ro.regions = o.regions;
+  ro.detect.table_e_mm = o.table_e_mm;
+  const RegionAnalysis ra = analyze_regions(d, ro);
+  out["regions"] = to_json(d, ra);
+  fit_law(out, d, o, ra);
+}
+
+nlohmann::json rows_json(const std::vector<SieveRow>& rows) {
+  nlohmann::json a = nlohmann::json::array();
+  for (const auto& r : rows)
+    a.push_back({{"row", r.line}, {"mesh_mm", r.mesh_mm}, {"mpf_percent", r.mpf_percent}});
+  return a;
 }
 
 }  // namespace
@@ -115,11 +147,19 @@ nlohmann::json analyze_fragments(const std::vector<std::uint64_t>& sizes,
 
 nlohmann::json fit_sieve_text(const std::string& csv, const FitOptions& o) {
   check_law(o.law);
-  const auto rows = parse_sieve_csv(csv);
+  std::vector<SieveRow> dropped;
+  const auto rows = drop_rows(parse_sieve_csv(csv), o.drop_rows_mm, dropped);
   const NsData d = sieve_to_ns(rows, o.x_min_mm);
   nlohmann::json out;
   out["kind"] = "sieve";
-  out["sieve"] = {{"n_meshes", rows.size()}, {"x_min_mm", d.x_min_mm}, {"warnings", d.warnings}};
+  out["sieve"] = {{"n_meshes", rows.size()}, {"x_min_mm", d.x_min_mm}, {"warnings", d.warnings},
+                  {"dropped_rows", rows_json(dropped)}};
+  nlohmann::json nm = nlohmann::json::array();
+  for (const auto& s : d.suspect_rows)
+    nm.push_back({{"row", s.line}, {"mesh_mm", s.mesh_mm}, {"mpf_percent", s.mpf_percent},
+                  {"previous_row", s.prev_line}, {"previous_mesh_mm", s.prev_mesh_mm},
+                  {"previous_mpf_percent", s.prev_mpf_percent}});
+  out["sieve"]["non_monotone_rows"] = nm;
   out["n_s"] = ns_json(d);
   out["n_s_bins"] = ns_bins_json(d);
   std::vector<std::pair<double, double>> mpf;

@@ -18,8 +18,14 @@ namespace brisance::analysis {
 
 struct FitOptions {
   /// Region windows as bin edges in mm: a point is used when its whole bin lies inside.
-  /// Both absent: the regions are found automatically (see regions.h).
+  /// An absent window is found automatically (see regions.h); one given fixes that region.
   std::optional<std::pair<double, double>> fine_mm, inter_mm;
+  int regions = 2;  ///< 1 (one power law), 2 (fine, intermediate), 3 (+ boulders)
+  /// Sieve data: where an automatic break may end the fine region before others are looked at
+  /// (mm); the thesis's Table E range by default, nullopt for no preference.
+  std::optional<std::pair<double, double>> table_e_mm = std::make_pair(0.25, 2.0);
+  /// Sieve data only: rows removed before the transform (mesh sizes in mm), echoed in the result.
+  std::vector<double> drop_rows_mm;
   /// Sieve data only: overrides the smallest mesh (meshes below it are dropped).
   std::optional<double> x_min_mm;
   std::string law = "auto";  ///< "auto" | "eq3_1" | "eq3_2" | "none"

@@ -13,8 +13,9 @@
 
 namespace brisance::analysis {
 
-const char* const kFitHelp = R"(usage: brisance fit FILE.csv --kind sieve|fragments [--fine LO:HI --inter LO:HI]
-                    [--x-min MM] [--law auto|eq3_1|eq3_2|none] [--json] [--plot FILE.svg|FILE.png]
+const char* const kFitHelp = R"(usage: brisance fit FILE.csv --kind sieve|fragments [--fine LO:HI] [--inter LO:HI]
+                    [--regions 1|2|3] [--table-e LO:HI|none] [--drop-row MM]... [--x-min MM]
+                    [--law auto|eq3_1|eq3_2|none] [--json] [--plot FILE.svg|FILE.png]
 
 Fragment size analysis of sieving data or a fragment list (FILE '-' reads stdin).
   --kind sieve      CSV 'mesh_mm,mpf_percent', ascending meshes, MPF in percent (Paper IV
@@ -24,10 +25,28 @@ Fragment size analysis of sieving data or a fragment list (FILE '-' reads stdin)
                     s <= 10, 10 logarithmic bins per decade above, sparse bins merged).
   --fine LO:HI, --inter LO:HI
                     region windows as bin edges in mm (a point is used when its whole bin lies
-                    inside); give both or neither. Without them the regions are found by a
-                    segmented regression in log-log space (optional under-resolved head flatter
-                    than slope -1, fine, intermediate, optional boulder tail; minimum BIC) and
-                    the break is tested by a Chow F-test.
+                    inside). Give one to fix that region and search the other, both to fix
+                    both, neither to search both.
+                    Search (sieve data), the thesis's criteria: every break between two points
+                    is a candidate; from it each region grows one point at a time while the
+                    next point lies inside the 95 % prediction interval of the region's line
+                    (what lies beyond is the under-resolved head and the boulders); the
+                    Napier-Munn tests compare the two lines; a break needs a significant
+                    gradient change to crushing fines (exponent > 2, a kink) or a significant
+                    offset downwards (p < 0.05); the most significant break ending the fine
+                    region inside the Table E limits wins, others only when none is there.
+                    The candidates and why each lost are in regions.auto (--json).
+                    Search (fragment lists): a segmented regression in log-log space (minimum
+                    BIC) with a Chow F-test of the break.
+  --regions N       1: one power law (the longest straight range); 2 (default): fine and
+                    intermediate; 3: also the boulders above the intermediate region.
+  --table-e LO:HI   sieve data: where an automatic break may end the fine region first
+                    (mm; default 0.25:2, the thesis's Table E range), or 'none'.
+  --drop-row MM     sieve data: leave out the row with this mesh (repeatable), e.g. a
+                    transcription error; echoed in sieve.dropped_rows. A row whose MPF is below
+                    the row before it is a warning when the fitted windows do not use the bins
+                    next to it (they are then left out of the regions and the law fit), and an
+                    error naming the row when a given window does.
   --x-min MM        sieve data: smallest mesh to use (smaller meshes dropped).
   --law L           auto (default: every variant of Eq. 3.1 and 3.2, chosen by AICc), eq3_1,
                     eq3_2, or none.
@@ -76,17 +95,34 @@ void print_table(const nlohmann::json& a, const std::string& file, const std::st
   out << "brisance fit " << file << " (" << kind << ", " << a["n_s"].size() << " n(s) points)\n\n";
   const auto& r = a["regions"];
   out << "Regions (" << r.value("method", "") << ")   slope      ±err    lnC      n   R²       window mm\n";
-  for (const char* name : {"fine", "intermediate"}) {
+  for (const char* name : {"fine", "intermediate", "boulders"}) {
+    if (!r.contains(name)) continue;
     const auto& g = r[name];
     out << "  " << std::left << std::setw(13) << name << std::right;
     if (g.value("status", "") != "ok") {
-      out << "  failed: " << g.value("reason", "") << "\n";
+      out << "  " << g.value("status", "") << ": " << g.value("reason", "") << "\n";
       continue;
     }
     out << std::setw(9) << fmt(g["slope"]) << std::setw(9) << fmt(g["slope_err"], 2)
         << std::setw(9) << fmt(g["lnC"]) << std::setw(4) << g["n_points"].get<int>()
         << std::setw(9) << fmt(g["r2"]) << "   [" << fmt(g["window_mm"][0]) << ", "
         << fmt(g["window_mm"][1]) << "]\n";
+  }
+  if (r.contains("auto")) {
+    const auto& au = r["auto"];
+    if (au.contains("break_mm"))
+      out << "  break at " << fmt(au["break_mm"]) << " mm (" << au.value("break_kind", "")
+          << ", p " << fmt(r.value("break_p", nlohmann::json()), 3) << "), "
+          << au["candidates"].size() << " candidates (--json: regions.auto)\n";
+    if (au.contains("fine_start")) out << "  fine starts: " << au["fine_start"].get<std::string>() << "\n";
+    if (au.contains("intermediate_end"))
+      out << "  intermediate ends: " << au["intermediate_end"].get<std::string>() << "\n";
+  }
+  if (a.contains("sieve") && !a["sieve"]["dropped_rows"].empty()) {
+    out << "  dropped rows:";
+    for (const auto& d : a["sieve"]["dropped_rows"])
+      out << " " << fmt(d["mesh_mm"]) << " mm (row " << d["row"].get<int>() << ")";
+    out << "\n";
   }
   const auto& c = r["comparison"];
   if (c.value("status", "") == "ok") {
@@ -198,6 +234,20 @@ int run_fit_command(const std::vector<std::string>& args, std::ostream& out, std
         o.fine_mm = parse_window(value(), "--fine");
       } else if (a == "--inter") {
         o.inter_mm = parse_window(value(), "--inter");
+      } else if (a == "--regions") {
+        const std::string v = value();
+        if (v != "1" && v != "2" && v != "3")
+          throw InputError("--regions", "--regions '" + v + "': allowed 1, 2 or 3");
+        o.regions = v[0] - '0';
+      } else if (a == "--table-e") {
+        const std::string v = value();
+        if (v == "none") {
+          o.table_e_mm.reset();
+        } else {
+          o.table_e_mm = parse_window(v, "--table-e");
+        }
+      } else if (a == "--drop-row") {
+        o.drop_rows_mm.push_back(parse_double_opt(value(), "--drop-row"));
       } else if (a == "--x-min") {
         o.x_min_mm = parse_double_opt(value(), "--x-min");
       } else if (a == "--law") {
@@ -235,6 +285,8 @@ int run_fit_command(const std::vector<std::string>& args, std::ostream& out, std
       a = fit_sieve_text(text, o);
     } else {
       if (o.x_min_mm) throw InputError("--x-min", "--x-min applies to --kind sieve only");
+      if (!o.drop_rows_mm.empty())
+        throw InputError("--drop-row", "--drop-row applies to --kind sieve only");
       std::vector<std::uint64_t> p;
       std::vector<double> v;
       parse_fragment_csv(text, p, v);

@@ -2,42 +2,125 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
+#include <sstream>
 
-#include <boost/math/distributions/fisher_f.hpp>
-
-#include "engine/analysis/json_util.h"
+#include "engine/analysis/region_segmented.h"
 #include "engine/common/error.h"
 
 namespace brisance::analysis {
 namespace {
 
-double f_upper_p(double F, double d1, double d2) {
-  if (!(std::isfinite(F) && F >= 0 && d1 > 0 && d2 > 0))
-    return std::numeric_limits<double>::quiet_NaN();
-  boost::math::fisher_f dist(d1, d2);
-  return boost::math::cdf(boost::math::complement(dist, F));
+std::string num(double v) {
+  std::ostringstream o;
+  o.precision(6);
+  o << v;
+  return o.str();
 }
 
-struct Sums {
-  double n = 0, sx = 0, sy = 0, sxx = 0, sxy = 0, syy = 0;
-  void add(double x, double y) {
-    n += 1;
-    sx += x;
-    sy += y;
-    sxx += x * x;
-    sxy += x * y;
-    syy += y * y;
+std::vector<std::size_t> range(std::size_t a, std::size_t b) {
+  std::vector<std::size_t> idx;
+  for (std::size_t i = a; i < b; ++i) idx.push_back(i);
+  return idx;
+}
+
+LineSums sums_of(const NsData& d, const std::vector<std::size_t>& idx) {
+  LineSums s;
+  for (auto i : idx) s.add(std::log(d.points[i].s), std::log(d.points[i].n));
+  return s;
+}
+
+void check_window(const std::pair<double, double>& w, const char* name) {
+  if (!(std::isfinite(w.first) && std::isfinite(w.second) && w.first >= 0 && w.second > w.first))
+    throw InputError(name, std::string("--") + name + " window [" + num(w.first) + ", " +
+                               num(w.second) + "]: need finite 0 ≤ LO < HI");
+}
+
+// A window may not use a bin next to a non-monotone row: neither a suspect point inside it nor
+// the dropped (negative) bin between the two rows.
+void check_suspect_rows(const NsData& d, const std::pair<double, double>& w, const char* name,
+                        const std::vector<std::size_t>& idx) {
+  const double lo = w.first * (1 - 1e-9), hi = w.second * (1 + 1e-9);
+  for (std::size_t r = 0; r < d.suspect_rows.size(); ++r) {
+    const SuspectRows& s = d.suspect_rows[r];
+    bool uses = s.prev_mesh_mm >= lo && s.mesh_mm <= hi;
+    std::string bins;
+    for (auto i : idx) {
+      if (d.points[i].suspect != static_cast<int>(r)) continue;
+      uses = true;
+      bins += (bins.empty() ? "" : ", ") + num(d.points[i].x_lo_mm) + "–" +
+              num(d.points[i].x_hi_mm) + " mm";
+    }
+    if (!uses) continue;
+    const std::string region = std::string(name) == "fine" ? "fine" : "intermediate";
+    throw InputError("row " + std::to_string(s.line) + "/mpf_percent",
+                     s.describe() + "; the " + region + " window [" + num(w.first) + ", " +
+                         num(w.second) + "] mm uses " +
+                         (bins.empty() ? "the bin between these rows" : "the bins " + bins) +
+                         ". Drop the row you believe is wrong (--drop-row " + num(s.mesh_mm) +
+                         " or --drop-row " + num(s.prev_mesh_mm) +
+                         ") or choose a window that leaves these bins out");
   }
-  double Sxx() const { return sxx - sx * sx / n; }
-  double Sxy() const { return sxy - sx * sy / n; }
-  double Syy() const { return syy - sy * sy / n; }
-  double sse() const {
-    const double Sx = Sxx();
-    if (!(Sx > 0)) return Syy();
-    return std::max(0.0, Syy() - Sxy() * Sxy() / Sx);
+}
+
+Region skipped_region(const std::string& why) {
+  Region r;
+  r.skipped = true;
+  r.reason = why;
+  return r;
+}
+
+// The boulders: usable points from `begin` up to the first suspect point.
+Region boulder_region(const NsData& d, std::size_t begin) {
+  std::size_t end = begin;
+  while (end < d.points.size() && d.points[end].suspect < 0) ++end;
+  Region r = fit_region(d, range(begin, end));
+  if (!r.ok) r.reason = "boulders: " + r.reason + " above the intermediate region";
+  return r;
+}
+
+void search_both(const NsData& d, const RegionOptions& o, RegionAnalysis& ra) {
+  const std::size_t N = d.points.size();
+  if (d.source == "sieve") {
+    ra.detector = "thesis_criteria";
+    ra.detection = detect_two_regions(d, ra.criteria);
+    const Detection& det = *ra.detection;
+    for (const auto& w : det.warnings) ra.warnings.push_back(w);
+    if (!det.ok) {
+      ra.fine.reason = ra.intermediate.reason = det.reason;
+      return;
+    }
+    const BreakCandidate& c = det.candidates[det.chosen];
+    ra.fine = fit_region(d, range(c.fine.begin, c.k));
+    ra.intermediate = fit_region(d, range(c.k, c.inter.end));
+    ra.fine_stop = c.fine.stop_reason;
+    ra.inter_stop = c.inter.stop_reason;
+    ra.excluded_head = c.fine.begin;
+    ra.excluded_tail = N - c.inter.end;
+    if (c.kind != BreakCandidate::Kind::none) {
+      ra.break_F = c.kind == BreakCandidate::Kind::kink ? c.tests.F_grad : c.tests.F_int;
+      ra.break_p = c.kind == BreakCandidate::Kind::kink ? c.tests.p_grad : c.tests.p_int;
+    }
+    if (o.regions == 3) ra.boulders = boulder_region(d, c.inter.end);
+    return;
   }
-};
+  ra.detector = "segmented_bic";
+  const auto split = segmented_split(d);
+  if (!split) {
+    ra.fine.reason = ra.intermediate.reason =
+        "automatic regions need ≥ 6 n(s) points; got " + std::to_string(N);
+    return;
+  }
+  ra.fine = fit_region(d, range(split->head, split->fine_end));
+  ra.intermediate = fit_region(d, range(split->fine_end, split->inter_end));
+  ra.excluded_head = split->head;
+  ra.excluded_tail = N - split->inter_end;
+  ra.break_F = split->break_F;
+  ra.break_p = split->break_p;
+  if (ra.break_p && !(*ra.break_p < 0.05))
+    ra.warnings.push_back("automatic regions: the break between fine and intermediate is not "
+                          "significant (Chow test p = " + num(*ra.break_p) + ")");
+  if (o.regions == 3) ra.boulders = boulder_region(d, split->inter_end);
+}
 
 }  // namespace
 
@@ -74,230 +157,127 @@ Region fit_region(const NsData& data, std::vector<std::size_t> idx) {
 }
 
 Comparison compare_regions(const NsData& data, const Region& a, const Region& b) {
-  Comparison c;
   if (!a.ok || !b.ok) {
-    c.reason = "both regions need ≥ 3 points";
+    Comparison c;
+    c.reason = a.skipped || b.skipped ? "one region only" : "both regions need ≥ 3 points";
     return c;
   }
-  const LineFit &f1 = a.line, &f2 = b.line;
-  const double n1 = f1.n, n2 = f2.n;
-  // Residual variance: larger over smaller, one-sided.
-  const bool first_larger = f1.residual_var >= f2.residual_var;
-  const double v_big = first_larger ? f1.residual_var : f2.residual_var;
-  const double v_small = first_larger ? f2.residual_var : f1.residual_var;
-  c.df_resvar_num = static_cast<int>((first_larger ? n1 : n2) - 2);
-  c.df_resvar_den = static_cast<int>((first_larger ? n2 : n1) - 2);
-  c.F_resvar = v_small > 0 ? v_big / v_small : std::numeric_limits<double>::infinity();
-  c.p_resvar = f_upper_p(c.F_resvar, c.df_resvar_num, c.df_resvar_den);
-  // Gradient: pooled residual variance.
-  c.df_grad = static_cast<int>(n1 + n2 - 4);
-  const double sp2 = (f1.sse + f2.sse) / c.df_grad;
-  const double db = f1.slope - f2.slope;
-  c.F_grad = sp2 > 0 ? db * db / (sp2 * (1 / f1.sxx + 1 / f2.sxx))
-                     : std::numeric_limits<double>::infinity();
-  c.p_grad = f_upper_p(c.F_grad, 1, c.df_grad);
-  // Intercept (offset): ANCOVA with a common slope against one line through both.
-  Sums s1, s2, all;
-  for (auto i : a.points) {
-    const double x = std::log(data.points[i].s), y = std::log(data.points[i].n);
-    s1.add(x, y);
-    all.add(x, y);
-  }
-  for (auto i : b.points) {
-    const double x = std::log(data.points[i].s), y = std::log(data.points[i].n);
-    s2.add(x, y);
-    all.add(x, y);
-  }
-  c.df_int = static_cast<int>(n1 + n2 - 3);
-  const double Sxx_w = s1.Sxx() + s2.Sxx(), Sxy_w = s1.Sxy() + s2.Sxy();
-  const double sse_par = std::max(0.0, s1.Syy() + s2.Syy() - Sxy_w * Sxy_w / Sxx_w);
-  const double sse_one = all.sse();
-  c.F_int = sse_par > 0 ? (sse_one - sse_par) / (sse_par / c.df_int)
-                        : std::numeric_limits<double>::infinity();
-  c.F_int = std::max(0.0, c.F_int);
-  c.p_int = f_upper_p(c.F_int, 1, c.df_int);
-  c.ok = true;
-  return c;
+  return napier_munn(sums_of(data, a.points), sums_of(data, b.points));
 }
 
-RegionAnalysis analyze_regions(const NsData& data,
-                               const std::optional<std::pair<double, double>>& fine,
-                               const std::optional<std::pair<double, double>>& inter) {
+RegionAnalysis analyze_regions(const NsData& d, const RegionOptions& o) {
+  if (o.regions < 1 || o.regions > 3)
+    throw InputError("regions", "--regions " + std::to_string(o.regions) +
+                                    ": allowed 1 (one power law), 2 (fine, intermediate) or 3 "
+                                    "(fine, intermediate, boulders)");
+  if (o.regions == 1 && o.inter)
+    throw InputError("regions", "--regions 1 fits a single (fine) region; --inter needs 2 or 3");
   RegionAnalysis ra;
-  if (fine.has_value() != inter.has_value())
-    throw InputError(fine ? "inter" : "fine",
-                     std::string("give both --fine and --inter windows, or neither (missing --") +
-                         (fine ? "inter" : "fine") + ")");
-  if (fine) {
-    for (const auto* w : {&*fine, &*inter}) {
-      const char* name = (w == &*fine) ? "fine" : "inter";
-      if (!(std::isfinite(w->first) && std::isfinite(w->second) && w->first >= 0 &&
-            w->second > w->first))
-        throw InputError(name, std::string("--") + name + " window [" + std::to_string(w->first) +
-                                   ", " + std::to_string(w->second) +
-                                   "]: need finite 0 ≤ LO < HI");
+  ra.regions = o.regions;
+  ra.criteria = o.detect;
+  if (d.source != "sieve") ra.criteria.table_e_mm.reset();
+  if (o.fine) check_window(*o.fine, "fine");
+  if (o.inter) check_window(*o.inter, "inter");
+  std::vector<std::size_t> fine_idx, inter_idx;
+  if (o.fine) {
+    fine_idx = points_in_window(d, o.fine->first, o.fine->second);
+    check_suspect_rows(d, *o.fine, "fine", fine_idx);
+  }
+  if (o.inter) {
+    inter_idx = points_in_window(d, o.inter->first, o.inter->second);
+    check_suspect_rows(d, *o.inter, "inter", inter_idx);
+  }
+  const std::size_t m0 = std::max<std::size_t>(ra.criteria.min_points, 3);
+  // A searched region grows from the min_points usable points next to the given one.
+  auto seed_ok = [&](std::size_t a, std::size_t b) {
+    if (b > d.points.size() || a >= b) return false;
+    for (std::size_t i = a; i < b; ++i)
+      if (d.points[i].suspect >= 0) return false;
+    return true;
+  };
+  if (o.regions == 1) {
+    ra.intermediate = skipped_region("one region asked (--regions 1)");
+    if (o.fine) {
+      ra.method = "given";
+      ra.fine = fit_region(d, fine_idx);
+      ra.fine.window = *o.fine;
+    } else {
+      ra.method = "auto";
+      ra.detector = "longest_straight_range";
+      const GrownRange g = detect_one_region(d, ra.criteria);
+      ra.fine = fit_region(d, range(g.begin, g.end));
+      ra.fine_stop = g.stop_reason;
+      ra.excluded_head = g.begin;
+      ra.excluded_tail = d.points.size() - g.end;
+      if (g.end == g.begin) ra.fine.reason = g.stop_reason;
     }
+  } else if (o.fine && o.inter) {
     ra.method = "given";
-    ra.fine = fit_region(data, points_in_window(data, fine->first, fine->second));
-    ra.intermediate = fit_region(data, points_in_window(data, inter->first, inter->second));
+    ra.fine = fit_region(d, fine_idx);
+    ra.intermediate = fit_region(d, inter_idx);
     // Report the window asked for, not just the covered span.
-    ra.fine.window = *fine;
-    ra.intermediate.window = *inter;
+    ra.fine.window = *o.fine;
+    ra.intermediate.window = *o.inter;
+    if (o.regions == 3)
+      ra.boulders = boulder_region(d, inter_idx.empty() ? d.points.size() : inter_idx.back() + 1);
+  } else if (o.fine) {
+    ra.method = "given_fine";
+    ra.detector = "prediction_interval_growth";
+    ra.fine = fit_region(d, fine_idx);
+    ra.fine.window = *o.fine;
+    const std::size_t k = fine_idx.empty() ? 0 : fine_idx.back() + 1;
+    if (fine_idx.empty() || !seed_ok(k, k + m0)) {
+      ra.intermediate.reason = "no " + std::to_string(m0) +
+                               " usable points right above the fine window to start the "
+                               "intermediate region";
+    } else {
+      const GrownRange g = grow_range(d, k, k + m0, true, ra.criteria.alpha);
+      ra.intermediate = fit_region(d, range(k, g.end));
+      ra.inter_stop = g.stop_reason;
+      ra.excluded_tail = d.points.size() - g.end;
+      if (o.regions == 3) ra.boulders = boulder_region(d, g.end);
+    }
+  } else if (o.inter) {
+    ra.method = "given_intermediate";
+    ra.detector = "prediction_interval_growth";
+    ra.intermediate = fit_region(d, inter_idx);
+    ra.intermediate.window = *o.inter;
+    const std::size_t k = inter_idx.empty() ? 0 : inter_idx.front();
+    if (k < m0 || !seed_ok(k - m0, k)) {
+      ra.fine.reason = "no " + std::to_string(m0) +
+                       " usable points right below the intermediate window to start the fine "
+                       "region";
+    } else {
+      const GrownRange g = grow_range(d, k - m0, k, false, ra.criteria.alpha);
+      ra.fine = fit_region(d, range(g.begin, k));
+      ra.fine_stop = g.stop_reason;
+      ra.excluded_head = g.begin;
+    }
+    if (o.regions == 3)
+      ra.boulders = boulder_region(d, inter_idx.empty() ? d.points.size() : inter_idx.back() + 1);
   } else {
     ra.method = "auto";
-    const std::size_t N = data.points.size();
-    std::vector<double> x(N), y(N);
-    for (std::size_t i = 0; i < N; ++i) {
-      x[i] = std::log(data.points[i].s);
-      y[i] = std::log(data.points[i].n);
-    }
-    // Segmented regression: optional head [0,h) (h = 0 or 2..3: a resolution/dust range below
-    // the fines), fine [h,k), intermediate [k,m), optional tail [m,N) (the boulders), each
-    // with its own line; minimum BIC = N ln(SSE/N) + p ln N with p = 3 per segment − 1.
-    std::vector<Sums> prefix(N + 1);
-    for (std::size_t i = 0; i < N; ++i) {
-      prefix[i + 1] = prefix[i];
-      prefix[i + 1].add(x[i], y[i]);
-    }
-    auto seg_sse = [&](std::size_t a, std::size_t b) {
-      if (b - a < 3) return 0.0;  // two points lie on their line
-      Sums s;
-      const Sums &hi = prefix[b], &lo = prefix[a];
-      s.n = hi.n - lo.n;
-      s.sx = hi.sx - lo.sx;
-      s.sy = hi.sy - lo.sy;
-      s.sxx = hi.sxx - lo.sxx;
-      s.sxy = hi.sxy - lo.sxy;
-      s.syy = hi.syy - lo.syy;
-      return s.sse();
-    };
-    double best_bic = std::numeric_limits<double>::infinity();
-    std::size_t bh = 0, bk = 0, bm = 0;
-    auto seg_slope = [&](std::size_t a, std::size_t b) {
-      const Sums &hi = prefix[b], &lo = prefix[a];
-      Sums s;
-      s.n = hi.n - lo.n;
-      s.sx = hi.sx - lo.sx;
-      s.sy = hi.sy - lo.sy;
-      s.sxx = hi.sxx - lo.sxx;
-      s.sxy = hi.sxy - lo.sxy;
-      return s.Sxx() > 0 ? s.Sxy() / s.Sxx() : 0.0;
-    };
-    for (std::size_t h : {std::size_t{0}, std::size_t{2}, std::size_t{3}}) {
-      // A head is an under-resolved range: flatter than any fragmentation exponent (> −1).
-      if (h > 0 && (h + 6 > N || !(seg_slope(0, h) > -1))) continue;
-      for (std::size_t k = h + 3; k + 3 <= N; ++k) {
-        for (std::size_t m = k + 3; m <= N; ++m) {
-          const std::size_t T = N - m;
-          if (T == 1) continue;
-          const double sse = seg_sse(0, h) + seg_sse(h, k) + seg_sse(k, m) + seg_sse(m, N);
-          const int n_seg = 2 + (T > 0) + (h > 0);
-          const double bic = N * std::log(std::max(sse, 1e-300) / N) +
-                             (3.0 * n_seg - 1) * std::log(static_cast<double>(N));
-          if (bic < best_bic) {
-            best_bic = bic;
-            bh = h;
-            bk = k;
-            bm = m;
-          }
-        }
-      }
-    }
-    if (bm == 0) {
-      ra.fine.reason = ra.intermediate.reason =
-          "automatic regions need ≥ 6 n(s) points; got " + std::to_string(N);
-    } else {
-      std::vector<std::size_t> f, in;
-      for (std::size_t i = bh; i < bk; ++i) f.push_back(i);
-      for (std::size_t i = bk; i < bm; ++i) in.push_back(i);
-      ra.fine = fit_region(data, f);
-      ra.intermediate = fit_region(data, in);
-      ra.excluded_head = bh;
-      ra.excluded_tail = N - bm;
-      // Is the fine/intermediate break real? Chow test: two lines against one on [h, m).
-      const double sse1 = seg_sse(bh, bm), sse2 = ra.fine.line.sse + ra.intermediate.line.sse;
-      const double dof = bm - bh - 4.0;
-      if (sse2 > 0 && dof > 0) {
-        ra.break_F = std::max(0.0, (sse1 - sse2) / 2 / (sse2 / dof));
-        ra.break_p = f_upper_p(*ra.break_F, 2, dof);
-        if (!(*ra.break_p < 0.05))
-          ra.warnings.push_back("automatic regions: the break between fine and intermediate is "
-                                "not significant (Chow test p = " +
-                                std::to_string(*ra.break_p) + ")");
-      }
-    }
+    search_both(d, o, ra);
   }
-  if (!ra.fine.ok) ra.warnings.push_back("fine region: " + ra.fine.reason);
-  if (!ra.intermediate.ok) ra.warnings.push_back("intermediate region: " + ra.intermediate.reason);
-  ra.comparison = compare_regions(data, ra.fine, ra.intermediate);
+  if (o.regions < 3) ra.boulders = skipped_region("boulders not asked (--regions 3 fits them)");
+  for (const auto& s : d.suspect_rows) {
+    std::string bins;
+    for (const auto& p : d.points)
+      if (p.suspect >= 0 && &d.suspect_rows[p.suspect] == &s)
+        bins += (bins.empty() ? "" : ", ") + num(p.x_lo_mm) + "–" + num(p.x_hi_mm) + " mm";
+    ra.warnings.push_back(s.describe() + "; " +
+                          (bins.empty() ? std::string("no bin next to it is used")
+                                        : "the bins " + bins + " next to it are left out") +
+                          " (outside the fitted windows); --drop-row " + num(s.mesh_mm) +
+                          " or --drop-row " + num(s.prev_mesh_mm) + " removes a row");
+  }
+  for (const auto* r : {&ra.fine, &ra.intermediate, &ra.boulders}) {
+    if (r->ok || r->skipped) continue;
+    const char* name = r == &ra.fine ? "fine" : r == &ra.intermediate ? "intermediate" : "boulders";
+    ra.warnings.push_back(std::string(name) + " region: " + r->reason);
+  }
+  ra.comparison = compare_regions(d, ra.fine, ra.intermediate);
   return ra;
-}
-
-namespace {
-nlohmann::json region_json(const Region& r) {
-  nlohmann::json j;
-  if (!r.ok) {
-    j["status"] = "failed";
-    j["reason"] = r.reason;
-    j["n_points"] = r.points.size();
-    j["window_mm"] = {finite_or_null(r.window.first), finite_or_null(r.window.second)};
-    for (const char* k : {"slope", "slope_err", "lnC", "lnC_err", "r2", "adj_r2"}) j[k] = nullptr;
-    return j;
-  }
-  j["status"] = "ok";
-  j["slope"] = finite_or_null(r.line.slope);
-  j["slope_err"] = finite_or_null(r.line.slope_err);
-  j["lnC"] = finite_or_null(r.line.intercept);
-  j["lnC_err"] = finite_or_null(r.line.intercept_err);
-  j["n_points"] = r.points.size();
-  j["r2"] = finite_or_null(r.line.r2);
-  j["adj_r2"] = finite_or_null(r.line.adj_r2);
-  j["residual_sd"] = finite_or_null(std::sqrt(r.line.residual_var));
-  j["window_mm"] = {finite_or_null(r.window.first), finite_or_null(r.window.second)};
-  j["s_range"] = {finite_or_null(r.s_range.first), finite_or_null(r.s_range.second)};
-  return j;
-}
-}  // namespace
-
-nlohmann::json to_json(const RegionAnalysis& r) {
-  nlohmann::json j;
-  j["method"] = r.method;
-  j["fine"] = region_json(r.fine);
-  j["intermediate"] = region_json(r.intermediate);
-  nlohmann::json c;
-  const Comparison& k = r.comparison;
-  if (k.ok) {
-    c["status"] = "ok";
-  } else {
-    c["status"] = "failed";
-    c["reason"] = k.reason;
-  }
-  auto put = [&](const char* name, double v) { c[name] = k.ok ? finite_or_null(v) : nullptr; };
-  put("F_resvar", k.F_resvar);
-  put("p_resvar", k.p_resvar);
-  put("F_grad", k.F_grad);
-  put("p_grad", k.p_grad);
-  put("F_int", k.F_int);
-  put("p_int", k.p_int);
-  if (k.ok) {
-    c["df_resvar"] = {k.df_resvar_num, k.df_resvar_den};
-    c["df_grad"] = {1, k.df_grad};
-    c["df_int"] = {1, k.df_int};
-  }
-  j["comparison"] = c;
-  if (r.method == "auto") {
-    j["excluded_head_points"] = r.excluded_head;
-    j["excluded_tail_points"] = r.excluded_tail;
-  }
-  if (r.break_F) {
-    j["break_F"] = finite_or_null(*r.break_F);
-    j["break_p"] = finite_or_null(*r.break_p);
-  }
-  j["lnC_convention"] =
-      "ln n = lnC + slope ln s with the Appendix A prefactor C = 1 and MPF in percent; the "
-      "thesis's ln C equals this + ln(1e5) for sieve data";
-  j["warnings"] = r.warnings;
-  return j;
 }
 
 }  // namespace brisance::analysis

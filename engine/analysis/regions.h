@@ -2,15 +2,20 @@
 // Region regressions of Paper IV Tables II–III: ln n = ln C + slope · ln s on the fine and the
 // intermediate region, and the Napier-Munn comparison of the two lines.
 //
-// Automatic regions (no windows given), documented for users in the CLI help: a segmented
-// regression in log–log space. The points (ascending s) are split into an optional head
-// [0,h) (h = 0, 2 or 3, allowed only when its slope is flatter than −1: an under-resolved
-// range below the fines, as in the laser-diffraction sets), the fine region [h,k), the intermediate region [k,m) (≥ 3 points each) and an optional
-// tail [m,N) (≥ 2 points: the boulders, where n(s) leaves the power law). Every segment gets
-// its own straight line; the split with the smallest BIC = N ln(SSE/N) + p ln N (p = 3 per
-// segment − 1: two line parameters each plus the breakpoints) wins. The significance of the
-// fine/intermediate break is then checked by a Chow F-test of two lines against one on
-// [h,m) (p < 0.05); a break that is not significant is still reported, with a warning.
+// Windows given by the user (bin edges in mm) are used as they are. Missing windows are found:
+// - sieve data, both missing: the thesis's criteria (region_detect.h): per-region regressions
+//   grown from every candidate break while the next point stays inside the line's prediction
+//   interval, Napier-Munn offset/gradient tests between them, Table E limits of the fine region;
+// - one window given: the other region grows from the first point past it (the same
+//   prediction-interval rule); the comparison is reported as for given windows;
+// - fragment lists and n(s) input, both missing: a segmented regression in log–log space (an
+//   optional head of 2–3 points flatter than slope −1, fine, intermediate, an optional boulder
+//   tail; each segment its own line; minimum BIC = N ln(SSE/N) + (3 per segment − 1) ln N) with a
+//   Chow F-test of the fine/intermediate break (warning when p ≥ 0.05). Simulated fragment
+//   counts have their break near s_f ≈ 10 particles, not at a sieve size, so Table E does not
+//   apply to them.
+// regions = 1 fits the longest straight range as the only (fine) region; regions = 3 adds the
+// boulders: the points above the intermediate region, fitted with their own line.
 #include <optional>
 #include <string>
 #include <utility>
@@ -19,12 +24,15 @@
 #include <nlohmann/json.hpp>
 
 #include "engine/analysis/linreg.h"
+#include "engine/analysis/napier_munn.h"
+#include "engine/analysis/region_detect.h"
 #include "engine/analysis/ns_data.h"
 
 namespace brisance::analysis {
 
 struct Region {
   bool ok = false;
+  bool skipped = false;                 ///< not asked for (regions = 1, or no boulders asked)
   std::string reason;                   ///< why not ok
   LineFit line;                         ///< x = ln s, y = ln n
   std::vector<std::size_t> points;      ///< indices into NsData::points
@@ -32,23 +40,27 @@ struct Region {
   std::pair<double, double> s_range{0, 0};  ///< s of the first and last point
 };
 
-struct Comparison {
-  bool ok = false;
-  std::string reason;
-  double F_resvar = 0, p_resvar = 0;
-  int df_resvar_num = 0, df_resvar_den = 0;
-  double F_grad = 0, p_grad = 0;
-  int df_grad = 0;
-  double F_int = 0, p_int = 0;
-  int df_int = 0;
+struct RegionOptions {
+  /// Windows as bin edges (mm for sieve data and fragments, s for n(s) input).
+  std::optional<std::pair<double, double>> fine, inter;
+  int regions = 2;         ///< 1 (one power law), 2 (fine, intermediate), 3 (+ boulders)
+  DetectOptions detect;    ///< criteria of the automatic search (Table E for sieve data only)
 };
 
 struct RegionAnalysis {
-  std::string method;  ///< "given" | "auto"
-  Region fine, intermediate;
+  /// "given" | "auto" | "given_fine" (intermediate searched) | "given_intermediate"
+  std::string method;
+  int regions = 2;
+  Region fine, intermediate, boulders;
   Comparison comparison;
-  std::optional<double> break_F, break_p;  ///< Chow test (auto)
+  std::optional<double> break_F, break_p;  ///< the test behind the automatic break
   std::size_t excluded_head = 0, excluded_tail = 0;  ///< points left out (auto)
+  /// "thesis_criteria" | "segmented_bic" | "prediction_interval_growth" |
+  /// "longest_straight_range"; empty when both windows were given.
+  std::string detector;
+  std::optional<Detection> detection;     ///< the candidates (thesis criteria)
+  std::string fine_stop, inter_stop;      ///< why a searched region ends where it does
+  DetectOptions criteria;
   std::vector<std::string> warnings;
 };
 
@@ -58,11 +70,11 @@ std::vector<std::size_t> points_in_window(const NsData& data, double lo, double 
 Region fit_region(const NsData& data, std::vector<std::size_t> idx);
 Comparison compare_regions(const NsData& data, const Region& a, const Region& b);
 
-/// Given windows (both or neither; a single one is an InputError), else automatic.
-RegionAnalysis analyze_regions(const NsData& data,
-                               const std::optional<std::pair<double, double>>& fine,
-                               const std::optional<std::pair<double, double>>& inter);
+/// Throws InputError for regions outside 1–3, --inter with regions = 1, a malformed window,
+/// or a window that uses a bin next to a non-monotone sieve row (naming the row).
+RegionAnalysis analyze_regions(const NsData& data, const RegionOptions& options);
 
-nlohmann::json to_json(const RegionAnalysis& r);
+/// The `regions` object; `data` is the n(s) the analysis was made on (for candidate windows).
+nlohmann::json to_json(const NsData& data, const RegionAnalysis& r);
 
 }  // namespace brisance::analysis

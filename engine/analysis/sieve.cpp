@@ -1,5 +1,6 @@
 #include "engine/analysis/sieve.h"
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
@@ -45,6 +46,44 @@ std::string fmt(double v) {
 }
 
 }  // namespace
+
+std::string SuspectRows::describe() const {
+  return "row " + std::to_string(line) + " (" + fmt(mesh_mm) + " mm, " + fmt(mpf_percent) +
+         " %) is below row " + std::to_string(prev_line) + " (" + fmt(prev_mesh_mm) + " mm, " +
+         fmt(prev_mpf_percent) + " %): MPF cannot decrease with mesh size";
+}
+
+std::vector<SieveRow> drop_rows(const std::vector<SieveRow>& rows,
+                                const std::vector<double>& meshes_mm,
+                                std::vector<SieveRow>& dropped) {
+  dropped.clear();
+  auto same = [](double a, double b) { return std::abs(a - b) <= 1e-9 * std::max(a, b); };
+  for (const double m : meshes_mm) {
+    if (!(std::isfinite(m) && m > 0))
+      throw InputError("drop_row", "--drop-row " + fmt(m) + ": must be a mesh size > 0 in mm");
+    bool found = false;
+    const SieveRow* nearest = nullptr;
+    for (const auto& r : rows) {
+      if (same(r.mesh_mm, m)) found = true;
+      if (!nearest || std::abs(std::log(r.mesh_mm / m)) < std::abs(std::log(nearest->mesh_mm / m)))
+        nearest = &r;
+    }
+    if (!found)
+      throw InputError("drop_row", "--drop-row " + fmt(m) + ": no row has this mesh (nearest " +
+                                       fmt(nearest->mesh_mm) + " mm, row " +
+                                       std::to_string(nearest->line) + ")");
+  }
+  std::vector<SieveRow> kept;
+  for (const auto& r : rows) {
+    const bool drop = std::any_of(meshes_mm.begin(), meshes_mm.end(),
+                                  [&](double m) { return same(r.mesh_mm, m); });
+    (drop ? dropped : kept).push_back(r);
+  }
+  if (kept.size() < 2)
+    throw InputError("drop_row", "--drop-row leaves " + std::to_string(kept.size()) +
+                                     " row(s); need ≥ 2 meshes to form n(s)");
+  return kept;
+}
 
 std::vector<SieveRow> parse_sieve_csv(const std::string& text) {
   std::vector<SieveRow> rows;
@@ -94,11 +133,6 @@ std::vector<SieveRow> parse_sieve_csv(const std::string& text) {
                          at + "mesh_mm = " + fmt(r.mesh_mm) + " is not above the previous mesh " +
                              fmt(p.mesh_mm) + " (row " + std::to_string(p.line) +
                              "): meshes must be strictly ascending");
-      if (r.mpf_percent < p.mpf_percent)
-        throw InputError(row_field(line, "mpf_percent"),
-                         at + "mpf_percent = " + fmt(r.mpf_percent) + " is below " +
-                             fmt(p.mpf_percent) + " at the smaller mesh (row " +
-                             std::to_string(p.line) + "): MPF cannot decrease with mesh size");
     }
     rows.push_back(r);
   }
@@ -132,7 +166,23 @@ NsData sieve_to_ns(const std::vector<SieveRow>& all_rows, std::optional<double> 
   const double x_min = x_min_mm ? *x_min_mm : rows[0].mesh_mm;
   out.x_min_mm = x_min;
   const double xm3 = x_min * x_min * x_min;
+  // Rows i-1, i with MPF decreasing: bins touching either row (edges at their meshes) are suspect.
+  std::vector<int> suspect_at_row(rows.size(), -1);
+  for (std::size_t i = 1; i < rows.size(); ++i) {
+    if (!(rows[i].mpf_percent < rows[i - 1].mpf_percent)) continue;
+    SuspectRows sr;
+    sr.line = rows[i].line;
+    sr.mesh_mm = rows[i].mesh_mm;
+    sr.mpf_percent = rows[i].mpf_percent;
+    sr.prev_line = rows[i - 1].line;
+    sr.prev_mesh_mm = rows[i - 1].mesh_mm;
+    sr.prev_mpf_percent = rows[i - 1].mpf_percent;
+    out.suspect_rows.push_back(sr);
+    suspect_at_row[i] = suspect_at_row[i - 1] = static_cast<int>(out.suspect_rows.size() - 1);
+  }
+  std::size_t row_hi = 0;  // the row whose mesh is the bin's upper edge
   auto add = [&](double x_lo, double x_hi, double x, double d_mpf) {
+    const int suspect = std::max(suspect_at_row[row_hi], row_hi > 0 ? suspect_at_row[row_hi - 1] : -1);
     if (!(d_mpf > 0)) return;
     const double deriv = d_mpf / (x_hi - x_lo);
     const double s = (x / x_min) * (x / x_min) * (x / x_min);
@@ -143,11 +193,13 @@ NsData sieve_to_ns(const std::vector<SieveRow>& all_rows, std::optional<double> 
     p.x_hi_mm = x_hi;
     p.s_lo = std::pow(x_lo / x_min, 3);
     p.s_hi = std::pow(x_hi / x_min, 3);
+    p.suspect = suspect;
     out.points.push_back(p);
   };
   // The added point of Appendix A: bin [0, x_1] at x_min/2, with MPF(0) = 0.
   add(0.0, rows[0].mesh_mm, rows[0].mesh_mm / 2, rows[0].mpf_percent);
   for (std::size_t i = 0; i + 1 < rows.size(); ++i) {
+    row_hi = i + 1;
     const double a = rows[i].mesh_mm, b = rows[i + 1].mesh_mm;
     add(a, b, std::sqrt(a * b), rows[i + 1].mpf_percent - rows[i].mpf_percent);
   }

@@ -33,10 +33,20 @@ TEST(BadSieveInput, OneRow) {
   EXPECT_NE(e.find("only one data row"), std::string::npos) << e;
 }
 
-TEST(BadSieveInput, MpfDecreasingWithMesh) {
-  const auto e = error_of("mesh_mm,mpf_percent\n0.1,5\n0.2,10\n0.4,8\n1,100\n");
-  EXPECT_EQ(e.substr(0, e.find(" |")), "row 4/mpf_percent") << e;
-  EXPECT_NE(e.find("cannot decrease"), std::string::npos) << e;
+// A decreasing MPF is refused only where a window uses it (test_sieve_rows.cpp has the rest).
+TEST(BadSieveInput, MpfDecreasingWithMeshInsideAWindow) {
+  const std::string csv = "mesh_mm,mpf_percent\n0.1,5\n0.2,10\n0.4,8\n1,20\n2,40\n4,100\n";
+  EXPECT_EQ(error_of(csv), "");
+  FitOptions o;
+  o.fine_mm = {{0, 0.2}};
+  o.inter_mm = {{0.2, 4}};
+  try {
+    fit_sieve_text(csv, o);
+    FAIL() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.pointer(), "row 4/mpf_percent");
+    EXPECT_NE(std::string(e.what()).find("cannot decrease"), std::string::npos) << e.what();
+  }
 }
 
 TEST(BadSieveInput, NegativeValues) {
@@ -83,7 +93,6 @@ TEST(BadSieveInput, WindowOptions) {
   const std::string csv = testing::read_file(testing::fixture_dir() + "/E1_12gm.csv");
   FitOptions o;
   o.fine_mm = {{0, 1}};
-  EXPECT_THROW(fit_sieve_text(csv, o), InputError);  // --inter missing
   o.inter_mm = {{5, 2}};
   EXPECT_THROW(fit_sieve_text(csv, o), InputError);  // LO > HI
   FitOptions law;
@@ -92,6 +101,15 @@ TEST(BadSieveInput, WindowOptions) {
   FitOptions xm;
   xm.x_min_mm = 1e6;
   EXPECT_THROW(fit_sieve_text(csv, xm), InputError);
+  for (int n : {0, 4}) {
+    FitOptions r;
+    r.regions = n;
+    EXPECT_THROW(fit_sieve_text(csv, r), InputError) << n;
+  }
+  FitOptions one;
+  one.regions = 1;
+  one.inter_mm = {{1, 20}};
+  EXPECT_THROW(fit_sieve_text(csv, one), InputError);  // one region has no intermediate
 }
 
 // Too few points for any law: a status and a reason, regions that failed say why, no NaN.

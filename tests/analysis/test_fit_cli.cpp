@@ -30,7 +30,9 @@ TEST(FitCli, HelpExitsZero) {
   const auto r = run({"--help"});
   EXPECT_EQ(r.code, 0);
   EXPECT_NE(r.out.find("--kind sieve|fragments"), std::string::npos);
-  EXPECT_NE(r.out.find("BIC"), std::string::npos);  // the automatic method is documented
+  EXPECT_NE(r.out.find("prediction interval"), std::string::npos);  // the search is documented
+  EXPECT_NE(r.out.find("Table E"), std::string::npos);
+  EXPECT_NE(r.out.find("--drop-row"), std::string::npos);
 }
 
 TEST(FitCli, TableByDefault) {
@@ -50,6 +52,50 @@ TEST(FitCli, JsonCarriesFitAndRegions) {
   EXPECT_TRUE(j["fit"].contains("selected"));
 }
 
+TEST(FitCli, OneWindowFixedTheOtherSearched) {
+  auto r = run({kE1, "--kind", "sieve", "--json", "--law", "none", "--fine", "0:1"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  auto j = nlohmann::json::parse(r.out)["regions"];
+  EXPECT_EQ(j["method"], "given_fine");
+  EXPECT_EQ(j["fine"]["n_points"], 5);
+  EXPECT_EQ(j["intermediate"]["window_mm"][0], 1.0);
+  EXPECT_EQ(j["comparison"]["status"], "ok");
+  r = run({kE1, "--kind", "sieve", "--json", "--law", "none", "--inter", "1:20"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  j = nlohmann::json::parse(r.out)["regions"];
+  EXPECT_EQ(j["method"], "given_intermediate");
+  EXPECT_EQ(j["fine"]["window_mm"], nlohmann::json::parse("[0.0, 1.0]"));
+  EXPECT_FALSE(j["auto"]["fine_start"].get<std::string>().empty());
+}
+
+TEST(FitCli, RegionsOneAndThree) {
+  auto r = run({kE1, "--kind", "sieve", "--json", "--law", "none", "--regions", "1"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  auto j = nlohmann::json::parse(r.out)["regions"];
+  EXPECT_EQ(j["fine"]["status"], "ok");
+  EXPECT_EQ(j["intermediate"]["status"], "skipped");
+  EXPECT_EQ(j["auto"]["detector"], "longest_straight_range");
+  r = run({kE1, "--kind", "sieve", "--json", "--law", "none", "--regions", "3"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  j = nlohmann::json::parse(r.out)["regions"];
+  ASSERT_TRUE(j.contains("boulders"));
+  EXPECT_EQ(j["boulders"]["status"], "ok") << j["boulders"].dump();
+  EXPECT_GE(j["boulders"]["window_mm"][0].get<double>(),
+            j["intermediate"]["window_mm"][1].get<double>() * (1 - 1e-12));
+  for (const char* bad : {"0", "4", "two"}) {
+    r = run({kE1, "--kind", "sieve", "--regions", bad});
+    EXPECT_EQ(r.code, 2) << bad;
+    EXPECT_NE(r.err.find("--regions"), std::string::npos) << r.err;
+  }
+}
+
+TEST(FitCli, DropRowIsEchoedInTheTable) {
+  const auto r = run({kE1, "--kind", "sieve", "--law", "none", "--drop-row", "18"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("dropped rows: 18 mm (row 17)"), std::string::npos) << r.out;
+  EXPECT_EQ(run({kE1, "--kind", "sieve", "--drop-row", "17"}).code, 2);
+}
+
 TEST(FitCli, BadInputExitsTwoNamingTheRow) {
   const std::string path = ::testing::TempDir() + "bad_sieve.csv";
   std::ofstream(path) << "mesh_mm,mpf_percent\n0.1,5\n0.2,150\n";
@@ -64,7 +110,8 @@ TEST(FitCli, BadOptionsExitTwo) {
   EXPECT_EQ(run({kE1}).code, 2);                                        // --kind missing
   EXPECT_EQ(run({kE1, "--kind", "sand"}).code, 2);
   EXPECT_EQ(run({kE1, "--kind", "sieve", "--fine", "1"}).code, 2);      // no LO:HI
-  EXPECT_EQ(run({kE1, "--kind", "sieve", "--fine", "0:1"}).code, 2);    // --inter missing
+  EXPECT_EQ(run({kE1, "--kind", "sieve", "--regions", "1", "--inter", "1:20"}).code, 2);
+  EXPECT_EQ(run({kE1, "--kind", "sieve", "--table-e", "2:1"}).code, 2);
   EXPECT_EQ(run({kE1, "--kind", "sieve", "--x-min", "abc"}).code, 2);
   EXPECT_EQ(run({kE1, "--kind", "sieve", "--bogus"}).code, 2);
   EXPECT_EQ(run({"/nonexistent.csv", "--kind", "sieve"}).code, 2);
