@@ -267,7 +267,8 @@ RegionAnalysis analyze_regions(const NsData& d, const RegionOptions& o) {
         bins += (bins.empty() ? "" : ", ") + num(p.x_lo_mm) + "–" + num(p.x_hi_mm) + " mm";
     ra.warnings.push_back(s.describe() + "; " +
                           (bins.empty() ? std::string("no bin next to it is used")
-                                        : "the bins " + bins + " next to it are left out") +
+                                        : "the bins " + bins + " next to it are left out of "
+                                          "the regions and the law fit") +
                           " (outside the fitted windows); --drop-row " + num(s.mesh_mm) +
                           " or --drop-row " + num(s.prev_mesh_mm) + " removes a row");
   }
