@@ -115,6 +115,7 @@ void print_table(const nlohmann::json& a, const std::string& file, const std::st
           << ", p " << fmt(r.value("break_p", nlohmann::json()), 3) << "), "
           << au["candidates"].size() << " candidates (--json: regions.auto)\n";
     if (au.contains("fine_start")) out << "  fine starts: " << au["fine_start"].get<std::string>() << "\n";
+    if (au.contains("region_ends")) out << "  region ends " << au["region_ends"].get<std::string>() << "\n";
     if (au.contains("intermediate_end"))
       out << "  intermediate ends: " << au["intermediate_end"].get<std::string>() << "\n";
   }

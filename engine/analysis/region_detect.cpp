@@ -173,7 +173,8 @@ Detection detect_two_regions(const NsData& d, const DetectOptions& o) {
   if (ch.kind == Kind::none) {
     ch.reason = "chosen although not significant: smallest offset p-value";
   } else {
-    ch.reason = std::string("chosen: the most significant break, a ") + to_string(ch.kind) +
+    ch.reason = std::string("chosen: the most significant break, ") +
+                (ch.kind == Kind::offset ? "an " : "a ") + to_string(ch.kind) +
                 " (p = " + num(p_of(ch)) + ")" + where;
   }
   for (auto& c : det.candidates) {

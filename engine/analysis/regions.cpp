@@ -206,7 +206,7 @@ RegionAnalysis analyze_regions(const NsData& d, const RegionOptions& o) {
       ra.detector = "longest_straight_range";
       const GrownRange g = detect_one_region(d, ra.criteria);
       ra.fine = fit_region(d, range(g.begin, g.end));
-      ra.fine_stop = g.stop_reason;
+      ra.fine_stop = g.stop_reason;  // both ends: "below: …; above: …"
       ra.excluded_head = g.begin;
       ra.excluded_tail = d.points.size() - g.end;
       if (g.end == g.begin) ra.fine.reason = g.stop_reason;

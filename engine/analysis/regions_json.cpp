@@ -90,7 +90,7 @@ nlohmann::json auto_json(const NsData& d, const RegionAnalysis& r) {
   a["criteria"] = criteria_json(r.criteria);
   a["excluded_head_points"] = r.excluded_head;
   a["excluded_tail_points"] = r.excluded_tail;
-  if (!r.fine_stop.empty()) a["fine_start"] = r.fine_stop;
+  if (!r.fine_stop.empty()) a[r.regions == 1 ? "region_ends" : "fine_start"] = r.fine_stop;
   if (!r.inter_stop.empty()) a["intermediate_end"] = r.inter_stop;
   if (r.fine.ok) a["fine_window_mm"] = pair_json(r.fine.window);
   if (r.intermediate.ok) a["intermediate_window_mm"] = pair_json(r.intermediate.window);
