@@ -103,6 +103,7 @@ Material material_from_job(const json& m) {
   out.restitution = m["restitution"].get<double>();
   out.friction = m["friction"].get<double>();
   out.damping_per_s = m["damping_per_us"].get<double>() * 1e6;
+  out.bond_damping_per_s = m["bond_damping_per_us"].get<double>() * 1e6;
   out.contact_stiffness_factor = m["contact_stiffness_factor"].get<double>();
   return out;
 }
@@ -238,6 +239,7 @@ json run_job(const json& job_in, const RunControl& control) {
   result["dt_crit_s"] = first.dt.dt_crit_s;
   result["stable_timestep"] = {{"omega_beams_rad_s", first.dt.omega_beams_rad_s},
                                {"omega_contact_rad_s", first.dt.omega_contact_rad_s},
+                               {"bond_damping_rate_per_s", first.dt.bond_damping_rate_per_s},
                                {"lanczos_iterations", first.dt.lanczos_iterations}};
   // Energies and counts: the last replica's account; replicas are listed individually.
   result["energy"] = outcomes.back().energy.to_json();

@@ -7,6 +7,7 @@
 #endif
 
 #include "engine/kernel/beam_forces.h"
+#include "engine/kernel/bond_damping.h"
 
 namespace brisance {
 
@@ -38,7 +39,16 @@ BeamChunkInput::BeamChunkInput(const Model& m, bool allow)
       GIc(m.section.G_Pa * m.section.Ic()),
       bending_factor(m.material.bending_factor),
       // An infinite threshold never breaks: no flag to branch on in the loop.
-      eps_crit(allow ? m.material.strain_threshold : std::numeric_limits<double>::infinity()) {}
+      eps_crit(allow ? m.material.strain_threshold : std::numeric_limits<double>::infinity()),
+      vx(m.particles.vx.data()),
+      vy(m.particles.vy.data()),
+      vz(m.particles.vz.data()),
+      wx(m.particles.wx.data()),
+      wy(m.particles.wy.data()),
+      wz(m.particles.wz.data()),
+      inv_mass(m.particles.inv_mass.data()),
+      inv_inertia(m.particles.inv_inertia.data()),
+      bond_damping_per_s(m.material.bond_damping_per_s) {}
 
 namespace {
 
@@ -77,6 +87,37 @@ namespace {
   out.state[c] = static_cast<std::int32_t>(intact) * (1 + static_cast<std::int32_t>(brk));
 }
 
+/// Adds lane c's bond damping loads to its totals and keeps them apart in `dmp`.
+[[gnu::always_inline]] inline void damping_lane(const BeamChunkInput& in, std::size_t k, int c,
+                                                const ChordLanes& ch, BeamChunk& out,
+                                                BeamChunkDamping& dmp) {
+  const std::uint32_t i = in.bi[k], j = in.bj[k];
+  const BondDampingLoads l = bond_damping_loads(
+      Vec3{ch.dx[c], ch.dy[c], ch.dz[c]},
+      Vec3{in.vx[j] - in.vx[i], in.vy[j] - in.vy[i], in.vz[j] - in.vz[i]},
+      Vec3{in.wx[i], in.wy[i], in.wz[i]}, Vec3{in.wx[j], in.wy[j], in.wz[j]},
+      bond_damping_coefficient(in.bond_damping_per_s, in.inv_mass[i], in.inv_mass[j]),
+      bond_damping_coefficient(in.bond_damping_per_s, in.inv_inertia[i], in.inv_inertia[j]));
+  dmp.fx[c] = l.force_i.x;
+  dmp.fy[c] = l.force_i.y;
+  dmp.fz[c] = l.force_i.z;
+  dmp.tix[c] = l.torque_i.x;
+  dmp.tiy[c] = l.torque_i.y;
+  dmp.tiz[c] = l.torque_i.z;
+  dmp.tjx[c] = l.torque_j.x;
+  dmp.tjy[c] = l.torque_j.y;
+  dmp.tjz[c] = l.torque_j.z;
+  out.fx[c] += l.force_i.x;
+  out.fy[c] += l.force_i.y;
+  out.fz[c] += l.force_i.z;
+  out.tix[c] += l.torque_i.x;
+  out.tiy[c] += l.torque_i.y;
+  out.tiz[c] += l.torque_i.z;
+  out.tjx[c] += l.torque_j.x;
+  out.tjy[c] += l.torque_j.y;
+  out.tjz[c] += l.torque_j.z;
+}
+
 /// In-place square roots of lanes [0, count): the packed instruction is correctly rounded, so
 /// it gives the bits of std::sqrt.
 [[gnu::always_inline]] inline void square_roots(double* x, int count) {
@@ -100,6 +141,20 @@ template <class BeamId>
   for (int c = 0; c < count; ++c) lane(in, id(c), c, ch, out);
 }
 
+template <class BeamId>
+[[gnu::always_inline]] inline void damped_chunk(const BeamChunkInput& in, BeamId id, int count,
+                                                BeamChunk& out, BeamChunkDamping& dmp) {
+  ChordLanes ch;
+#pragma omp simd
+  for (int c = 0; c < count; ++c) chord(in, id(c), c, ch);
+  square_roots(ch.root, count);
+#pragma omp simd
+  for (int c = 0; c < count; ++c) lane(in, id(c), c, ch, out);
+  // A loop of its own: fused with the elastic lanes it no longer vectorizes.
+#pragma omp simd
+  for (int c = 0; c < count; ++c) damping_lane(in, id(c), c, ch, out, dmp);
+}
+
 }  // namespace
 
 // AVX2 without FMA (so no contraction: the same bits as the portable clone), picked at load
@@ -111,6 +166,15 @@ __attribute__((target_clones("avx2", "default"))) void compute_beam_chunk(
     chunk(in, [ids](int c) -> std::size_t { return ids[c]; }, count, out);
   else
     chunk(in, [k0](int c) -> std::size_t { return k0 + c; }, count, out);
+}
+
+__attribute__((target_clones("avx2", "default"))) void compute_damped_beam_chunk(
+    const BeamChunkInput& in, const std::uint32_t* ids, std::size_t k0, int count,
+    BeamChunk& out, BeamChunkDamping& damping) {
+  if (ids)
+    damped_chunk(in, [ids](int c) -> std::size_t { return ids[c]; }, count, out, damping);
+  else
+    damped_chunk(in, [k0](int c) -> std::size_t { return k0 + c; }, count, out, damping);
 }
 
 }  // namespace brisance

@@ -26,6 +26,13 @@ struct BeamChunk {
   std::int32_t state[kBeamChunk];                             ///< BeamLaneState
 };
 
+/// The bond damping part of a damped chunk's loads (already included in BeamChunk's totals).
+struct BeamChunkDamping {
+  double fx[kBeamChunk], fy[kBeamChunk], fz[kBeamChunk];
+  double tix[kBeamChunk], tiy[kBeamChunk], tiz[kBeamChunk];
+  double tjx[kBeamChunk], tjy[kBeamChunk], tjz[kBeamChunk];
+};
+
 /// Raw views of the arrays the beam loop reads, and the pass constants. Borrowed, not owned.
 struct BeamChunkInput {
   const double *px, *py, *pz, *qw, *qx, *qy, *qz;
@@ -34,11 +41,20 @@ struct BeamChunkInput {
   const float* stiffness_factor;
   const std::uint8_t* intact;
   double EA, EI, GIc, bending_factor, eps_crit;  ///< eps_crit = ∞ when fracture is off
+  // Bond damping (bond_damping.h); read only when bond_damping_per_s > 0.
+  const double *vx, *vy, *vz, *wx, *wy, *wz, *inv_mass, *inv_inertia;
+  double bond_damping_per_s;
   BeamChunkInput(const Model& m, bool allow_fracture);
 };
 
 /// Fills lanes c < count for beam ids[c], or beam k0 + c when ids is null. count ≤ kBeamChunk.
+/// Undamped material only (bond_damping_per_s = 0).
 void compute_beam_chunk(const BeamChunkInput& in, const std::uint32_t* ids, std::size_t k0,
                         int count, BeamChunk& out);
+
+/// The same with bond damping: `out` holds elastic plus damping loads, `damping` their damping
+/// part.
+void compute_damped_beam_chunk(const BeamChunkInput& in, const std::uint32_t* ids, std::size_t k0,
+                               int count, BeamChunk& out, BeamChunkDamping& damping);
 
 }  // namespace brisance

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "engine/kernel/beam_chunk.h"
+#include "engine/kernel/bond_damping.h"
 #include "engine/kernel/owner_blocks.h"
 #include "engine/kernel/parallel.h"
 
@@ -47,6 +48,20 @@ inline void book_break(Model& m, const BeamStiffness& stiff, const BeamDeformati
   if (overlap > 0) s.contact_onset_J += 0.5 * contact_stiffness_N_m * overlap * overlap;
 }
 
+/// Adds beam k's bond damping loads to its elastic loads `l` (the chunked pass's order).
+inline void add_bond_damping(const ParticleStore& p, const BeamStore& b, std::size_t k,
+                             double gamma_per_s, BeamLoads& l) {
+  const std::uint32_t i = b.i[k], j = b.j[k];
+  const BondDampingLoads dl = bond_damping_loads(
+      Vec3{p.px[j] - p.px[i], p.py[j] - p.py[i], p.pz[j] - p.pz[i]},
+      Vec3{p.vx[j] - p.vx[i], p.vy[j] - p.vy[i], p.vz[j] - p.vz[i]}, p.angular_velocity(i),
+      p.angular_velocity(j), bond_damping_coefficient(gamma_per_s, p.inv_mass[i], p.inv_mass[j]),
+      bond_damping_coefficient(gamma_per_s, p.inv_inertia[i], p.inv_inertia[j]));
+  l.force_i += dl.force_i;
+  l.torque_i += dl.torque_i;
+  l.torque_j += dl.torque_j;
+}
+
 /// Tests beam k (intact) for fracture; if it breaks, marks it and books its energies.
 /// Otherwise returns its loads in `l`. One function for both passes and both phases, so the
 /// owner and the incoming side compute bit-identical loads.
@@ -62,6 +77,7 @@ inline bool load_or_break(Model& m, const PassConstants& c, std::size_t k, bool 
     return false;
   }
   l = beam_loads(d, L0, stiff);
+  if (m.material.bond_damping_per_s > 0) add_bond_damping(p, b, k, m.material.bond_damping_per_s, l);
   return true;
 }
 
@@ -77,8 +93,32 @@ struct Accumulators {
 };
 }  // namespace
 
-BeamPassStats beam_pass(Model& m, const Adjacency& adj, bool allow_fracture,
-                        double contact_stiffness_N_m) {
+namespace {
+
+/// The chunk of beams `ids` (or k0...) with or without bond damping.
+template <bool kDamped>
+[[gnu::always_inline]] inline void chunk_loads(const BeamChunkInput& in, const std::uint32_t* ids,
+                                               std::size_t k0, int count, BeamChunk& ch,
+                                               BeamChunkDamping& dmp) {
+  if constexpr (kDamped)
+    compute_damped_beam_chunk(in, ids, k0, count, ch, dmp);
+  else
+    compute_beam_chunk(in, ids, k0, count, ch);
+}
+
+/// Raw views of the bond damping sums (empty when undamped).
+struct DampingAccumulators {
+  double *fx = nullptr, *fy = nullptr, *fz = nullptr, *tx = nullptr, *ty = nullptr, *tz = nullptr;
+  explicit DampingAccumulators(BondDampingSums* s) {
+    if (!s) return;
+    fx = s->fx.data(); fy = s->fy.data(); fz = s->fz.data();
+    tx = s->tx.data(); ty = s->ty.data(); tz = s->tz.data();
+  }
+};
+
+template <bool kDamped>
+BeamPassStats beam_pass_impl(Model& m, const Adjacency& adj, bool allow_fracture,
+                             double contact_stiffness_N_m, BondDampingSums* damping) {
   ParticleStore& p = m.particles;
   BeamStore& b = m.beams;
   const PassConstants c(m);
@@ -88,6 +128,7 @@ BeamPassStats beam_pass(Model& m, const Adjacency& adj, bool allow_fracture,
   const std::uint32_t* bj = b.j.data();
   std::uint32_t* tags = p.tag.data();
   const Accumulators acc(p);
+  const DampingAccumulators dacc(damping);
   // Phase 1: the block's own beams, chunk by chunk in owner order; loads go to i, and to j
   // when j is in the block. Fracture is decided here, once per beam.
   auto own = [&](std::size_t p0, std::size_t p1) {
@@ -95,6 +136,7 @@ BeamPassStats beam_pass(Model& m, const Adjacency& adj, bool allow_fracture,
     // Locals, not captures: the loop's byte stores (tags, intact flags) may alias anything
     // reached through a reference, which would reload every pointer for every beam.
     const Accumulators a = acc;
+    const DampingAccumulators da = dacc;
     const std::uint32_t* const ord = order;
     const std::uint32_t* const i_of = bi;
     const std::uint32_t* const j_of = bj;
@@ -105,21 +147,31 @@ BeamPassStats beam_pass(Model& m, const Adjacency& adj, bool allow_fracture,
     std::fill(a.tx + p0, a.tx + p1, 0.0);
     std::fill(a.ty + p0, a.ty + p1, 0.0);
     std::fill(a.tz + p0, a.tz + p1, 0.0);
+    if constexpr (kDamped) {
+      for (double* v : {da.fx, da.fy, da.fz, da.tx, da.ty, da.tz}) std::fill(v + p0, v + p1, 0.0);
+    }
     BeamChunk ch;
+    BeamChunkDamping dm;
     // The owner order groups beams by i: i's loads are summed in registers over its run of
     // beams and added once. j's are added to memory directly.
     std::uint32_t run_i = static_cast<std::uint32_t>(p0);
     double sfx = 0, sfy = 0, sfz = 0, stx = 0, sty = 0, stz = 0;
+    double dfx = 0, dfy = 0, dfz = 0, dtx = 0, dty = 0, dtz = 0;
     auto flush = [&]() {
       a.fx[run_i] += sfx; a.fy[run_i] += sfy; a.fz[run_i] += sfz;
       a.tx[run_i] += stx; a.ty[run_i] += sty; a.tz[run_i] += stz;
       sfx = sfy = sfz = stx = sty = stz = 0;
+      if constexpr (kDamped) {
+        da.fx[run_i] += dfx; da.fy[run_i] += dfy; da.fz[run_i] += dfz;
+        da.tx[run_i] += dtx; da.ty[run_i] += dty; da.tz[run_i] += dtz;
+        dfx = dfy = dfz = dtx = dty = dtz = 0;
+      }
     };
     const std::size_t span = p1 - p0;
     const std::uint32_t a_end = adj.first[p1];
     for (std::uint32_t a0 = adj.first[p0]; a0 < a_end; a0 += kBeamChunk) {
       const int count = static_cast<int>(std::min<std::uint32_t>(kBeamChunk, a_end - a0));
-      compute_beam_chunk(owner_in, ord ? ord + a0 : nullptr, a0, count, ch);
+      chunk_loads<kDamped>(owner_in, ord ? ord + a0 : nullptr, a0, count, ch, dm);
       for (int l = 0; l < count; ++l) {
         const std::uint32_t k = ord ? ord[a0 + l] : a0 + l;
         const std::uint32_t i = i_of[k], j = j_of[k];
@@ -138,9 +190,17 @@ BeamPassStats beam_pass(Model& m, const Adjacency& adj, bool allow_fracture,
         }
         sfx += ch.fx[l]; sfy += ch.fy[l]; sfz += ch.fz[l];
         stx += ch.tix[l]; sty += ch.tiy[l]; stz += ch.tiz[l];
+        if constexpr (kDamped) {
+          dfx += dm.fx[l]; dfy += dm.fy[l]; dfz += dm.fz[l];
+          dtx += dm.tix[l]; dty += dm.tiy[l]; dtz += dm.tiz[l];
+        }
         if (local) {
           a.fx[j] -= ch.fx[l]; a.fy[j] -= ch.fy[l]; a.fz[j] -= ch.fz[l];
           a.tx[j] += ch.tjx[l]; a.ty[j] += ch.tjy[l]; a.tz[j] += ch.tjz[l];
+          if constexpr (kDamped) {
+            da.fx[j] -= dm.fx[l]; da.fy[j] -= dm.fy[l]; da.fz[j] -= dm.fz[l];
+            da.tx[j] += dm.tjx[l]; da.ty[j] += dm.tjy[l]; da.tz[j] += dm.tjz[l];
+          }
         }
       }
     }
@@ -150,13 +210,15 @@ BeamPassStats beam_pass(Model& m, const Adjacency& adj, bool allow_fracture,
   // Phase 2: beams whose j end is in this block and whose owner is not, computed again for j.
   auto incoming = [&](std::size_t, std::size_t, std::uint32_t x0, std::uint32_t x1) {
     const Accumulators a = acc;
+    const DampingAccumulators da = dacc;
     const std::uint32_t* const in_ids = adj.incoming.data();
     const std::uint32_t* const j_of = bj;
     std::uint32_t* const tg = tags;
     BeamChunk ch;
+    BeamChunkDamping dm;
     for (std::uint32_t a0 = x0; a0 < x1; a0 += kBeamChunk) {
       const int count = static_cast<int>(std::min<std::uint32_t>(kBeamChunk, x1 - a0));
-      compute_beam_chunk(incoming_in, in_ids + a0, 0, count, ch);
+      chunk_loads<kDamped>(incoming_in, in_ids + a0, 0, count, ch, dm);
       for (int l = 0; l < count; ++l) {
         const std::uint32_t j = j_of[in_ids[a0 + l]];
         if (ch.state[l] != kLaneLoaded) {
@@ -165,10 +227,31 @@ BeamPassStats beam_pass(Model& m, const Adjacency& adj, bool allow_fracture,
         }
         a.fx[j] -= ch.fx[l]; a.fy[j] -= ch.fy[l]; a.fz[j] -= ch.fz[l];
         a.tx[j] += ch.tjx[l]; a.ty[j] += ch.tjy[l]; a.tz[j] += ch.tjz[l];
+        if constexpr (kDamped) {
+          da.fx[j] -= dm.fx[l]; da.fy[j] -= dm.fy[l]; da.fz[j] -= dm.fz[l];
+          da.tx[j] += dm.tjx[l]; da.ty[j] += dm.tjy[l]; da.tz[j] += dm.tjz[l];
+        }
       }
     }
   };
   return owner_pass<BeamPassStats>(adj, p.size(), own, incoming);
+}
+
+}  // namespace
+
+BeamPassStats beam_pass(Model& m, const Adjacency& adj, bool allow_fracture,
+                        double contact_stiffness_N_m, BondDampingSums* damping) {
+  if (m.material.bond_damping_per_s > 0) {
+    BondDampingSums scratch;
+    if (!damping) {
+      scratch.resize(m.particles.size());
+      damping = &scratch;
+    } else if (damping->fx.size() != m.particles.size()) {
+      damping->resize(m.particles.size());
+    }
+    return beam_pass_impl<true>(m, adj, allow_fracture, contact_stiffness_N_m, damping);
+  }
+  return beam_pass_impl<false>(m, adj, allow_fracture, contact_stiffness_N_m, nullptr);
 }
 
 BeamPassStats compute_beam_pass(Model& m, BeamResults& out, bool allow_fracture,

@@ -139,17 +139,23 @@ struct BeamPassStats {
   }
 };
 
+struct BondDampingSums;
+
 /// The step's beam pass: computes every intact beam's loads, breaks (irreversibly) the beams
 /// whose fracture measure exceeds the material's threshold, and writes each particle's beam
 /// force and torque (overwriting p.f, p.t); tags particles that have lost a beam. Beams are
 /// visited through `adj`'s owner blocks, so no per-beam results are stored and the sums are
 /// the same for any thread count. `contact_stiffness_N_m` (0 when contacts are off) prices the
 /// overlap of newly broken pairs. `adj` must have been built from m.beams.
+/// With bond damping (m.material.bond_damping_per_s > 0) the loads include each beam's
+/// dashpot at the particles' current velocities, and `damping`, when given, receives their
+/// per-particle sums (resized to the particle count); undamped, it is not touched.
 BeamPassStats beam_pass(Model& m, const Adjacency& adj, bool allow_fracture,
-                        double contact_stiffness_N_m = 0);
+                        double contact_stiffness_N_m = 0, BondDampingSums* damping = nullptr);
 
 /// Reference form of the same pass (tests, verification): each intact beam's loads into `out`,
-/// one entry per beam, breaking beams as beam_pass does. Broken beams get zero loads.
+/// one entry per beam (bond damping included), breaking beams as beam_pass does. Broken beams
+/// get zero loads.
 BeamPassStats compute_beam_pass(Model& m, BeamResults& out, bool allow_fracture,
                                 double contact_stiffness_N_m = 0);
 

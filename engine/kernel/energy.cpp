@@ -8,6 +8,7 @@ nlohmann::json EnergyAccount::to_json() const {
           {"beam_elastic_J", beam_elastic_J},
           {"contact_J", contact_J},
           {"damping_dissipated_J", damping_dissipated_J},
+          {"bond_damping_dissipated_J", bond_damping_dissipated_J},
           {"contact_dissipated_J", contact_dissipated_J},
           {"broken_beams_J", broken_beams_J},
           {"external_work_J", external_work_J},

@@ -12,6 +12,7 @@ struct EnergyAccount {
   double beam_elastic_J = 0;
   double contact_J = 0;
   double damping_dissipated_J = 0;   ///< mass-proportional damping
+  double bond_damping_dissipated_J = 0;  ///< bond (relative-velocity) dashpots of intact beams
   double contact_dissipated_J = 0;   ///< contact dashpots and friction
   double broken_beams_J = 0;         ///< elastic energy held by beams when they broke
   double external_work_J = 0;
@@ -22,7 +23,8 @@ struct EnergyAccount {
     return kinetic_translational_J + kinetic_rotational_J + beam_elastic_J + contact_J;
   }
   double total_J() const {
-    return mechanical_J() + damping_dissipated_J + contact_dissipated_J + broken_beams_J -
+    return mechanical_J() + damping_dissipated_J + bond_damping_dissipated_J +
+           contact_dissipated_J + broken_beams_J -
            external_work_J - contact_onset_J;
   }
   nlohmann::json to_json() const;

@@ -24,6 +24,7 @@ Simulation::Simulation(Model& model, const SimulationSettings& settings)
                                              : 0.2 * min_diameter(model.particles)) {
   if (!(settings_.dt_s > 0)) throw RunError("Simulation: time step must be positive");
   adj_.build(model_.particles.size(), model_.beams);
+  if (model_.material.bond_damping_per_s > 0) bond_damping_.resize(model_.particles.size());
 }
 
 void Simulation::add_load(std::unique_ptr<Load> load) { loads_.push_back(std::move(load)); }
@@ -31,7 +32,7 @@ void Simulation::add_load(std::unique_ptr<Load> load) { loads_.push_back(std::mo
 void Simulation::compute_forces() {
   const BeamPassStats s =
       beam_pass(model_, adj_, settings_.fracture && started_,
-                settings_.contacts ? contacts_.parameters().stiffness_N_m : 0.0);
+                settings_.contacts ? contacts_.parameters().stiffness_N_m : 0.0, &bond_damping_);
   contact_onset_J_ += s.contact_onset_J;
   broken_total_ += s.newly_broken;
   broken_since_compact_ += s.newly_broken;
@@ -61,10 +62,14 @@ void Simulation::start() {
 
 namespace {
 
+using HalfKickLosses = Simulation::KickLosses;
+
 /// Half kick of particle i; `first` marks the step's first half (damp, then kick), else the
-/// second (kick, then damp). Returns the kinetic energy the exact decay v ← g v removed.
-inline double half_kick(ParticleStore& p, std::size_t i, double h, double g, bool damped,
-                        bool first) {
+/// second (kick, then damp). Returns the kinetic energy the exact decay v ← g v removed, and,
+/// with `bond` (the bond damping part of the force), the work that part did in the kick.
+template <bool kBondDamped>
+inline HalfKickLosses half_kick(ParticleStore& p, const BondDampingSums* bond, std::size_t i,
+                                double h, double g, bool damped, bool first) {
   const double im = p.inv_mass[i], ii = p.inv_inertia[i];
   if (im == 0) {
     p.vx[i] = p.vy[i] = p.vz[i] = 0;
@@ -72,7 +77,7 @@ inline double half_kick(ParticleStore& p, std::size_t i, double h, double g, boo
   if (ii == 0) {
     p.wx[i] = p.wy[i] = p.wz[i] = 0;
   }
-  if (im == 0 && ii == 0) return 0;
+  if (im == 0 && ii == 0) return {};
   auto damp = [&]() {
     const double v2 = p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i] + p.vz[i] * p.vz[i];
     const double w2 = p.wx[i] * p.wx[i] + p.wy[i] * p.wy[i] + p.wz[i] * p.wz[i];
@@ -80,11 +85,15 @@ inline double half_kick(ParticleStore& p, std::size_t i, double h, double g, boo
     p.wx[i] *= g; p.wy[i] *= g; p.wz[i] *= g;
     return 0.5 * (1 - g * g) * ((im > 0 ? v2 / im : 0) + (ii > 0 ? w2 / ii : 0));
   };
-  double lost = 0;
-  if (damped && first) lost = damp();
+  HalfKickLosses lost;
+  if (damped && first) lost.mass_damping_J = damp();
+  const Vec3 v0 = p.velocity(i), w0 = p.angular_velocity(i);
   p.vx[i] += h * im * p.fx[i]; p.vy[i] += h * im * p.fy[i]; p.vz[i] += h * im * p.fz[i];
   p.wx[i] += h * ii * p.tx[i]; p.wy[i] += h * ii * p.ty[i]; p.wz[i] += h * ii * p.tz[i];
-  if (damped && !first) lost = damp();
+  if constexpr (kBondDamped)
+    lost.bond_damping_J =
+        -bond_damping_kick_work_J(*bond, i, h, v0, w0, p.velocity(i), p.angular_velocity(i));
+  if (damped && !first) lost.mass_damping_J = damp();
   return lost;
 }
 
@@ -114,32 +123,44 @@ inline void drift_particle(ParticleStore& p, std::size_t i, double dt) {
 
 }  // namespace
 
-double Simulation::kick(double factor) {
+Simulation::KickLosses Simulation::kick(double factor) {
   // factor > 0: first half kick (damp, then kick); factor < 0 marks the second (kick, then damp).
   ParticleStore& p = model_.particles;
   const double h = 0.5 * settings_.dt_s;
   const double c = model_.material.damping_per_s;
   const double g = std::exp(-c * h);
   const bool first = factor > 0;
-  return blocked_sum(p.size(), [&](std::size_t b0, std::size_t b1) {
-    double lost = 0;
-    for (std::size_t i = b0; i < b1; ++i) lost += half_kick(p, i, h, g, c > 0, first);
+  const BondDampingSums* bond = bond_damping_.fx.empty() ? nullptr : &bond_damping_;
+  return blocked_reduce<KickLosses>(p.size(), [&](std::size_t b0, std::size_t b1) {
+    KickLosses lost;
+    if (bond)
+      for (std::size_t i = b0; i < b1; ++i) lost += half_kick<true>(p, bond, i, h, g, c > 0, first);
+    else
+      for (std::size_t i = b0; i < b1; ++i) lost += half_kick<false>(p, bond, i, h, g, c > 0, first);
     return lost;
   });
 }
 
-double Simulation::kick_drift() {
+Simulation::KickLosses Simulation::kick_drift() {
   // The first half kick and the drift in one sweep over the particle arrays (same arithmetic
   // per particle as kick(+1) followed by drift(), so the same bits).
   ParticleStore& p = model_.particles;
   const double dt = settings_.dt_s, h = 0.5 * dt;
   const double c = model_.material.damping_per_s;
   const double g = std::exp(-c * h);
-  return blocked_sum(p.size(), [&](std::size_t b0, std::size_t b1) {
-    double lost = 0;
-    for (std::size_t i = b0; i < b1; ++i) {
-      lost += half_kick(p, i, h, g, c > 0, true);
-      drift_particle(p, i, dt);
+  const BondDampingSums* bond = bond_damping_.fx.empty() ? nullptr : &bond_damping_;
+  return blocked_reduce<KickLosses>(p.size(), [&](std::size_t b0, std::size_t b1) {
+    KickLosses lost;
+    if (bond) {
+      for (std::size_t i = b0; i < b1; ++i) {
+        lost += half_kick<true>(p, bond, i, h, g, c > 0, true);
+        drift_particle(p, i, dt);
+      }
+    } else {
+      for (std::size_t i = b0; i < b1; ++i) {
+        lost += half_kick<false>(p, bond, i, h, g, c > 0, true);
+        drift_particle(p, i, dt);
+      }
     }
     return lost;
   });
@@ -153,11 +174,15 @@ void Simulation::compact_beams() {
 
 void Simulation::step() {
   if (!started_) start();
-  damping_dissipated_J_ += kick_drift();
+  const KickLosses first = kick_drift();
+  damping_dissipated_J_ += first.mass_damping_J;
+  bond_damping_dissipated_J_ += first.bond_damping_J;
   time_s_ += settings_.dt_s;
   ++steps_;
   compute_forces();
-  damping_dissipated_J_ += kick(-1);
+  const KickLosses second = kick(-1);
+  damping_dissipated_J_ += second.mass_damping_J;
+  bond_damping_dissipated_J_ += second.bond_damping_J;
   if (settings_.contacts) {  // the new loads' second half kick
     const double h = settings_.dt_s;
     contact_dissipated_J_ += 0.5 * h * contact_power_W_ - 0.125 * h * h * contact_rate_;
@@ -198,6 +223,7 @@ EnergyAccount Simulation::energy() {
   e.beam_elastic_J = beam_elastic_energy(model_);
   e.contact_J = settings_.contacts ? contacts_.elastic_energy(model_, adj_) : 0.0;
   e.damping_dissipated_J = damping_dissipated_J_;
+  e.bond_damping_dissipated_J = bond_damping_dissipated_J_;
   e.contact_dissipated_J = contact_dissipated_J_;
   e.broken_beams_J = broken_energy_J_;
   e.contact_onset_J = contact_onset_J_;

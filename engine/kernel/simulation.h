@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "engine/kernel/beam_forces.h"
+#include "engine/kernel/bond_damping.h"
 #include "engine/kernel/contacts.h"
 #include "engine/kernel/energy.h"
 #include "engine/kernel/load.h"
@@ -26,6 +27,16 @@ struct SimulationSettings {
 
 class Simulation {
  public:
+  /// What the dampings removed in a half kick, J.
+  struct KickLosses {
+    double mass_damping_J = 0, bond_damping_J = 0;
+    KickLosses& operator+=(const KickLosses& o) {
+      mass_damping_J += o.mass_damping_J;
+      bond_damping_J += o.bond_damping_J;
+      return *this;
+    }
+  };
+
   Simulation(Model& model, const SimulationSettings& settings);
 
   void add_load(std::unique_ptr<Load> load);
@@ -49,8 +60,8 @@ class Simulation {
 
  private:
   void compute_forces();
-  double kick(double factor);  // returns kinetic energy removed by damping in this half kick
-  double kick_drift();  // first half kick and drift in one pass; returns damping loss
+  KickLosses kick(double factor);  // second half kick; energy the dampings removed in it
+  KickLosses kick_drift();  // first half kick and drift in one pass; the same losses
   void compact_beams();
 
   Model& model_;
@@ -63,6 +74,9 @@ class Simulation {
   std::uint64_t broken_total_ = 0;
   std::uint64_t broken_since_compact_ = 0;
   double damping_dissipated_J_ = 0;
+  /// Bond damping loads of the last force evaluation (empty when the material has none).
+  BondDampingSums bond_damping_;
+  double bond_damping_dissipated_J_ = 0;
   double contact_dissipated_J_ = 0;
   double broken_energy_J_ = 0;
   double contact_onset_J_ = 0;

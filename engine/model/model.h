@@ -16,6 +16,7 @@ struct Material {
   double restitution = 0.5;
   double friction = 0.0;
   double damping_per_s = 0.0;  ///< mass-proportional damping c (C = c M)
+  double bond_damping_per_s = 0.0;  ///< bond (relative-velocity) damping rate γ (bond_damping.h)
   double contact_stiffness_factor = 1.0;  ///< k_n = factor · E · d_min
   double G_Pa() const { return E_Pa / (2.0 * (1.0 + nu)); }
 };

@@ -32,5 +32,6 @@ VerificationResult stability_limit();
 VerificationResult restitution();
 VerificationResult fragments();
 VerificationResult determinism_threads();
+VerificationResult bond_damping();
 
 }  // namespace brisance::verify

@@ -15,6 +15,7 @@ const std::vector<VerificationCase>& verification_cases() {
       {"wave_speed", false, &verify::wave_speed},
       {"rigid_rotation", false, &verify::rigid_rotation},
       {"energy_conservation", false, &verify::energy_conservation},
+      {"bond_damping", false, &verify::bond_damping},
       {"stability_limit", false, &verify::stability_limit},
       {"determinism_threads", false, &verify::determinism_threads},
       {"restitution", false, &verify::restitution},

@@ -24,6 +24,7 @@ TEST(Verify, Cantilever) { expect_case("cantilever"); }
 TEST(Verify, WaveSpeed) { expect_case("wave_speed"); }
 TEST(Verify, RigidRotation) { expect_case("rigid_rotation"); }
 TEST(Verify, EnergyConservation) { expect_case("energy_conservation"); }
+TEST(Verify, BondDamping) { expect_case("bond_damping"); }
 TEST(Verify, StabilityLimit) { expect_case("stability_limit"); }
 TEST(Verify, DeterminismThreads) { expect_case("determinism_threads"); }
 TEST(Verify, Restitution) { expect_case("restitution"); }
@@ -32,5 +33,5 @@ TEST(Verify, Fragments) { expect_case("fragments"); }
 
 TEST(Verify, EveryRegisteredCaseHasATest) {
   // Keeps this file and the registry in step: a new case must get a ctest entry above.
-  EXPECT_EQ(brisance::verification_cases().size(), 10u);
+  EXPECT_EQ(brisance::verification_cases().size(), 11u);
 }
