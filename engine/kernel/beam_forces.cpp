@@ -117,12 +117,16 @@ struct DampingAccumulators {
 };
 
 template <bool kDamped>
-BeamPassStats beam_pass_impl(Model& m, const Adjacency& adj, bool allow_fracture,
+BeamPassTotals beam_pass_impl(Model& m, const Adjacency& adj, bool allow_fracture,
                              double contact_stiffness_N_m, BondDampingSums* damping) {
   ParticleStore& p = m.particles;
   BeamStore& b = m.beams;
   const PassConstants c(m);
-  const BeamChunkInput owner_in(m, allow_fracture), incoming_in(m, false);
+  // Phase 2 tests fracture too: for a beam owned in this process phase 1 already decided (an
+  // intact beam that held there holds again, same inputs and arithmetic); a beam owned by a
+  // ghost is decided here, as its own rank decides it.
+  const BeamChunkInput owner_in(m, allow_fracture), incoming_in(m, allow_fracture);
+  std::uint8_t* const intact_of = b.intact.data();
   const std::uint32_t* order = adj.order.empty() ? nullptr : adj.order.data();
   const std::uint32_t* bi = b.i.data();
   const std::uint32_t* bj = b.j.data();
@@ -222,6 +226,7 @@ BeamPassStats beam_pass_impl(Model& m, const Adjacency& adj, bool allow_fracture
       for (int l = 0; l < count; ++l) {
         const std::uint32_t j = j_of[in_ids[a0 + l]];
         if (ch.state[l] != kLaneLoaded) {
+          if (ch.state[l] == kLaneBreaksNow) intact_of[in_ids[a0 + l]] = 0;  // ghost-owned beam
           tg[j] |= tag::lost_beam;
           continue;
         }
@@ -234,13 +239,14 @@ BeamPassStats beam_pass_impl(Model& m, const Adjacency& adj, bool allow_fracture
       }
     }
   };
-  return owner_pass<BeamPassStats>(adj, p.size(), own, incoming);
+  return owner_pass<BeamPassTotals, BeamPassStats>(adj, m.owned_begin(), m.owned_end(), own,
+                                                   incoming);
 }
 
 }  // namespace
 
-BeamPassStats beam_pass(Model& m, const Adjacency& adj, bool allow_fracture,
-                        double contact_stiffness_N_m, BondDampingSums* damping) {
+BeamPassTotals beam_pass(Model& m, const Adjacency& adj, bool allow_fracture,
+                         double contact_stiffness_N_m, BondDampingSums* damping) {
   if (m.material.bond_damping_per_s > 0) {
     BondDampingSums scratch;
     if (!damping) {
@@ -288,6 +294,24 @@ double beam_elastic_energy(const Model& m) {
   });
 }
 
+ExactSum owned_beam_elastic_energy(const Model& m, const Adjacency& adj) {
+  const BeamStore& b = m.beams;
+  return blocked_reduce_in<ExactSum, double>(
+      m.owned_begin(), m.owned_end(),
+      [&](std::size_t p0, std::size_t p1) {
+        double e = 0;
+        for (std::uint32_t a = adj.first[p0]; a < adj.first[p1]; ++a) {
+          const std::uint32_t k = adj.owned_beam(a);
+          if (!b.intact[k]) continue;
+          const double L0 = b.rest_length[k];
+          e += beam_energy_J(beam_deformation(m.particles, b, k), L0,
+                             beam_stiffness(m.section, L0, b.stiffness_factor[k]));
+        }
+        return e;
+      },
+      adj.block_particles);
+}
+
 void gather_beam_loads(Model& m, const Adjacency& adj, const BeamResults& r) {
   ParticleStore& p = m.particles;
   const BeamStore& b = m.beams;
@@ -329,7 +353,7 @@ void gather_beam_loads(Model& m, const Adjacency& adj, const BeamResults& r) {
       p.tx[j] += r.tjx[k]; p.ty[j] += r.tjy[k]; p.tz[j] += r.tjz[k];
     }
   };
-  owner_pass<double>(adj, p.size(), own, incoming);
+  owner_pass<double>(adj, 0, p.size(), own, incoming);
 }
 
 namespace {
@@ -389,7 +413,7 @@ void apply_linear_stiffness(const Model& m, const Adjacency& adj, const std::vec
       sub(&y[6 * b.j[k]], -fi, tj);
     }
   };
-  owner_pass<double>(adj, np, own, incoming);
+  owner_pass<double>(adj, 0, np, own, incoming);
 }
 
 }  // namespace brisance

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "engine/common/exact_sum.h"
 #include "engine/model/model.h"
 
 namespace brisance {
@@ -141,17 +142,39 @@ struct BeamPassStats {
 
 struct BondDampingSums;
 
-/// The step's beam pass: computes every intact beam's loads, breaks (irreversibly) the beams
-/// whose fracture measure exceeds the material's threshold, and writes each particle's beam
-/// force and torque (overwriting p.f, p.t); tags particles that have lost a beam. Beams are
-/// visited through `adj`'s owner blocks, so no per-beam results are stored and the sums are
-/// the same for any thread count. `contact_stiffness_N_m` (0 when contacts are off) prices the
-/// overlap of newly broken pairs. `adj` must have been built from m.beams.
+/// BeamPassStats of a whole pass: each block's sums (one fixed order within the block) added
+/// exactly, so a pass whose blocks are spread over ranks adds up to the same bits. Converts to
+/// the rounded BeamPassStats.
+struct BeamPassTotals {
+  std::uint64_t newly_broken = 0;
+  ExactSum broken_energy_J, contact_onset_J, broken_power_W;
+  BeamPassTotals& operator+=(const BeamPassStats& s) {
+    newly_broken += s.newly_broken;
+    broken_energy_J += s.broken_energy_J;
+    contact_onset_J += s.contact_onset_J;
+    broken_power_W += s.broken_power_W;
+    return *this;
+  }
+  operator BeamPassStats() const {
+    return {newly_broken, broken_energy_J.value(), contact_onset_J.value(),
+            broken_power_W.value()};
+  }
+};
+
+/// The step's beam pass over the owned particles (m.owned): computes every intact beam's loads,
+/// breaks (irreversibly) the beams whose fracture measure exceeds the material's threshold, and
+/// writes each particle's beam force and torque (overwriting p.f, p.t); tags particles that
+/// have lost a beam. Beams are visited through `adj`'s owner blocks, so no per-beam results are
+/// stored and the sums are the same for any thread count. `contact_stiffness_N_m` (0 when
+/// contacts are off) prices the overlap of newly broken pairs. `adj` must have been built from
+/// m.beams. A beam whose owner (i end) is a ghost here (its own rank decides and books the
+/// break) is tested for fracture on j's side with the same arithmetic, so both ranks' copies
+/// break at the same step; only the owner counts it in the totals.
 /// With bond damping (m.material.bond_damping_per_s > 0) the loads include each beam's
 /// dashpot at the particles' current velocities, and `damping`, when given, receives their
 /// per-particle sums (resized to the particle count); undamped, it is not touched.
-BeamPassStats beam_pass(Model& m, const Adjacency& adj, bool allow_fracture,
-                        double contact_stiffness_N_m = 0, BondDampingSums* damping = nullptr);
+BeamPassTotals beam_pass(Model& m, const Adjacency& adj, bool allow_fracture,
+                         double contact_stiffness_N_m = 0, BondDampingSums* damping = nullptr);
 
 /// Reference form of the same pass (tests, verification): each intact beam's loads into `out`,
 /// one entry per beam (bond damping included), breaking beams as beam_pass does. Broken beams
@@ -161,6 +184,9 @@ BeamPassStats compute_beam_pass(Model& m, BeamResults& out, bool allow_fracture,
 
 /// Elastic energy stored in the intact beams, J.
 double beam_elastic_energy(const Model& m);
+/// The same over the beams owned by m.owned, summed per owner block and added exactly (the
+/// same bits for any split of the blocks over ranks).
+ExactSum owned_beam_elastic_energy(const Model& m, const Adjacency& adj);
 
 /// Sets the particles' force/torque to the sum of the per-beam loads `r` (reference path for
 /// compute_beam_pass), and tags particles that have lost a beam.

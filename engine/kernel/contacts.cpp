@@ -188,6 +188,8 @@ void Contacts::rebuild(const Model& model, const Adjacency& adj) {
         out.clear();
         for (std::size_t m = m0; m < m1; ++m) {
           const std::uint32_t i = members_[m];
+          // A ghost member is only a partner here; its own rank computes its contacts.
+          if (!model.owns(i)) continue;
           const double xi = p.px[i], yi = p.py[i], zi = p.pz[i], ri = p.radius[i];
           const std::size_t before = out.size();
           grid_.for_each_row_near(xi, yi, zi, [&](std::uint32_t s0, std::uint32_t s1) {
@@ -197,6 +199,10 @@ void Contacts::rebuild(const Model& model, const Adjacency& adj) {
               if (dx * dx + dy * dy + dz * dz < cut * cut && gid[s] != i) out.push_back(gid[s]);
             }
           });
+          // Ascending partner id: the list, and so every contact sum, does not depend on the
+          // grid's origin, extent or cell size, nor on when the list was built (ghost and owned
+          // ids keep the global order, so this is the same order on every rank).
+          std::sort(out.begin() + before, out.end());
           nbr_offset_[m + 1] = static_cast<std::uint32_t>(out.size() - before);
         }
       },
@@ -256,6 +262,7 @@ ContactStepStats Contacts::add_forces(Model& m, const Adjacency& adj, bool beams
       const std::uint32_t i = members_[mi];
       Vec3 f, t, fd, td;
       const std::uint32_t* const nb = neighbours(mi);
+      double power = 0;
       for (std::uint32_t s = nbr_offset_[mi]; s < nbr_offset_[mi + 1]; ++s) {
         const std::uint32_t j = nb[s - nbr_offset_[mi]];
         // A bonded pair adds nothing, so testing the bond first skips its force evaluation
@@ -265,11 +272,12 @@ ContactStepStats Contacts::add_forces(Model& m, const Adjacency& adj, bool beams
         if (!l.touching) continue;
         f += l.force_i;
         t += l.torque_i;
-        block.dissipated_power_W += l.power_W;
+        power += l.power_W;
         ++block.active_pairs;
         fd += l.dissipative_force_i;
         td += l.dissipative_torque_i;
       }
+      block.power_sum_W += power;
       p.fx[i] += f.x; p.fy[i] += f.y; p.fz[i] += f.z;
       p.tx[i] += t.x; p.ty[i] += t.y; p.tz[i] += t.z;
       dfx_[mi] = fd.x; dfy_[mi] = fd.y; dfz_[mi] = fd.z;
@@ -278,16 +286,18 @@ ContactStepStats Contacts::add_forces(Model& m, const Adjacency& adj, bool beams
     return block;
   });
   // Each pair was visited from both sides.
-  s.dissipated_power_W *= 0.5;
+  s.dissipated_power_W = 0.5 * s.power_sum_W.value();
   s.active_pairs /= 2;
   return s;
 }
 
-double Contacts::dissipative_load_rate(const ParticleStore& p) const {
-  return blocked_sum(dfx_.size(), [&](std::size_t m0, std::size_t m1) {
-    double q = 0;
+ExactSum Contacts::dissipative_load_rate_sum(const Model& m) const {
+  const ParticleStore& p = m.particles;
+  return blocked_reduce<ExactSum>(dfx_.size(), [&](std::size_t m0, std::size_t m1) {
+    ExactSum q;
     for (std::size_t mi = m0; mi < m1; ++mi) {
       const std::uint32_t i = members_[mi];
+      if (!m.owns(i)) continue;
       q += p.inv_mass[i] * (dfx_[mi] * p.fx[i] + dfy_[mi] * p.fy[i] + dfz_[mi] * p.fz[i]) +
            p.inv_inertia[i] * (dtx_[mi] * p.tx[i] + dty_[mi] * p.ty[i] + dtz_[mi] * p.tz[i]);
     }
@@ -295,24 +305,30 @@ double Contacts::dissipative_load_rate(const ParticleStore& p) const {
   });
 }
 
-double Contacts::elastic_energy(const Model& m, const Adjacency& adj) const {
+ExactSum Contacts::elastic_energy_sum(const Model& m, const Adjacency& adj) const {
   const std::size_t nm = members_.size();
   // Called between steps, possibly right after a compaction renumbered the beams.
   const bool current = bonds_current(m.beams);
-  return 0.5 * blocked_sum(nm, [&](std::size_t m0, std::size_t m1) {
-           double e = 0;
-           for (std::size_t mi = m0; mi < m1; ++mi) {
-             const std::uint32_t i = members_[mi];
-             const std::uint32_t* const nb = neighbours(mi);
-             for (std::uint32_t s = nbr_offset_[mi]; s < nbr_offset_[mi + 1]; ++s) {
-               const std::uint32_t j = nb[s - nbr_offset_[mi]];
-               if (bonded_now(m, adj, s, i, j, current)) continue;
-               const PairLoad l = pair_load(m.particles, params_, i, j);
-               if (l.touching) e += l.energy_J;
-             }
-           }
-           return e;
-         });
+  return blocked_reduce<ExactSum>(nm, [&](std::size_t m0, std::size_t m1) {
+    ExactSum sum;
+    for (std::size_t mi = m0; mi < m1; ++mi) {
+      const std::uint32_t i = members_[mi];
+      const std::uint32_t* const nb = neighbours(mi);
+      double e = 0;
+      for (std::uint32_t s = nbr_offset_[mi]; s < nbr_offset_[mi + 1]; ++s) {
+        const std::uint32_t j = nb[s - nbr_offset_[mi]];
+        if (bonded_now(m, adj, s, i, j, current)) continue;
+        const PairLoad l = pair_load(m.particles, params_, i, j);
+        if (l.touching) e += l.energy_J;
+      }
+      sum += e;
+    }
+    return sum;
+  });
+}
+
+double Contacts::elastic_energy(const Model& m, const Adjacency& adj) const {
+  return 0.5 * elastic_energy_sum(m, adj).value();
 }
 
 }  // namespace brisance

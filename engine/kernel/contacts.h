@@ -13,6 +13,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "engine/common/exact_sum.h"
 #include "engine/kernel/contact_grid.h"
 #include "engine/model/model.h"
 
@@ -30,9 +31,13 @@ struct ContactParameters {
 struct ContactStepStats {
   double dissipated_power_W = 0;  ///< dashpot + friction power at this step
   std::size_t active_pairs = 0;   ///< overlapping, unbonded pairs (each counted once)
+  /// The same power as an exact sum of the owned members' shares, each pair counted from both
+  /// sides (so twice the power): what a run split over ranks adds up.
+  ExactSum power_sum_W;
   ContactStepStats& operator+=(const ContactStepStats& o) {
     dissipated_power_W += o.dissipated_power_W;
     active_pairs += o.active_pairs;
+    power_sum_W += o.power_sum_W;
     return *this;
   }
 };
@@ -41,7 +46,8 @@ class Contacts {
  public:
   Contacts(const ContactParameters& params, double skin_m) : params_(params), skin_m_(skin_m) {}
 
-  /// Adds contact forces and torques to the particles' accumulators. Rebuilds the candidate
+  /// Adds contact forces and torques to the owned particles' accumulators (m.owned; every
+  /// candidate of the store, owned or ghost, is a partner). Rebuilds the candidate
   /// list and Verlet neighbour list when the candidate set changed or a candidate moved more
   /// than half the skin. Candidates are only ever added when beams break, so the count of
   /// tagged particles is redone only when `beams_broke` says this step broke some.
@@ -49,6 +55,9 @@ class Contacts {
 
   /// Elastic energy in the current overlaps, J.
   double elastic_energy(const Model& m, const Adjacency& adj) const;
+  /// The owned members' shares of it, each pair counted from both sides (twice the energy), as
+  /// an exact sum.
+  ExactSum elastic_energy_sum(const Model& m, const Adjacency& adj) const;
 
   /// Σ_i S_i·F_i/m_i + T_i·τ_i/I_i over the candidates, W/s: S_i, T_i the dissipative part
   /// (dashpot, friction) of the contact force and torque on i from the last add_forces, F_i, τ_i
@@ -57,7 +66,18 @@ class Contacts {
   /// it; with the power P at the evaluation (half-step velocities) the dissipated work of the
   /// two kicks is (½Δt·P − ⅛Δt²·Q) and (½Δt·P − ⅜Δt²·Q) for this Q (Simulation books them),
   /// exact without damping instead of O(Δt) per collision.
-  double dissipative_load_rate(const ParticleStore& p) const;
+  /// The owned members' terms (m.owned) are added exactly.
+  ExactSum dissipative_load_rate_sum(const Model& m) const;
+
+  /// Forgets the lists (the particle ids they hold are stale): the next add_forces rebuilds.
+  void reset() {
+    tagged_at_build_ = SIZE_MAX;
+    bonds_beam_count_ = SIZE_MAX;
+    members_.clear();
+    nbr_offset_.assign(1, 0);
+    block_nbr_.clear();
+    for (auto* v : {&dfx_, &dfy_, &dfz_, &dtx_, &dty_, &dtz_}) v->clear();
+  }
 
   std::size_t candidates() const { return members_.size(); }
   const ContactParameters& parameters() const { return params_; }

@@ -1,7 +1,9 @@
 #pragma once
 // A load adds external forces (and torques) at a time t, and keeps the work it has done.
 // Implementations live in engine/loads/.
-#include "engine/model/particle_store.h"
+#include "engine/common/exact_sum.h"
+#include "engine/model/model.h"
+#include "engine/model/renumbering.h"
 
 namespace brisance {
 
@@ -12,6 +14,15 @@ class Load {
   virtual void apply(double t_s, ParticleStore& p) = 0;
   /// Work done on the particles so far, J (trapezoidal in time over the applied forces).
   virtual double work_J() const = 0;
+  /// The same work as an exact sum of its terms, which is what a load split over ranks adds
+  /// up across them; a load that can be split (renumber) overrides it with its exact sum.
+  virtual ExactSum work() const { return ExactSum(work_J()); }
+  /// For a run split over ranks: the load, built on the whole scene, keeps the particles `r`
+  /// maps, under their new indices, and acts on `m` from now on (whose owned range it loads).
+  /// Called again whenever the local layout changes. Settings computed from the whole scene
+  /// (areas, counts, impedances) stay as they were. Throws RunError for a load that cannot be
+  /// split.
+  virtual void renumber(const ParticleRenumbering& r, const Model& m);
 };
 
 }  // namespace brisance

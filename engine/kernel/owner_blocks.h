@@ -10,18 +10,23 @@
 
 namespace brisance {
 
-/// `own(p0, p1)` runs phase 1 on particles [p0, p1) and returns a T (combined in block order);
-/// `incoming(p0, p1, x0, x1)` runs phase 2 on adj.incoming[x0, x1), whose j ends lie in [p0, p1).
-template <class T, class Own, class Incoming>
-T owner_pass(const Adjacency& adj, std::size_t n_particles, Own&& own, Incoming&& incoming) {
+/// `own(p0, p1)` runs phase 1 on particles [p0, p1) and returns a Part (combined into the T in
+/// block order); `incoming(p0, p1, x0, x1)` runs phase 2 on adj.incoming[x0, x1), whose j ends lie
+/// in [p0, p1). Both phases visit the blocks of [begin, end) only (the owned particles; `begin`
+/// a multiple of the block size).
+template <class T, class Part = T, class Own, class Incoming>
+T owner_pass(const Adjacency& adj, std::size_t begin, std::size_t end, Own&& own,
+             Incoming&& incoming) {
   const std::size_t block = adj.block_particles;
-  T s = blocked_reduce<T>(n_particles, own, block);
-  for_blocks(
-      adj.blocks(),
+  T s = blocked_reduce_in<T, Part>(begin, end, own, block);
+  const std::size_t c_begin = begin / block;
+  const std::size_t c_end = std::min(adj.blocks(), (end + block - 1) / block);
+  for_blocks_in(
+      c_begin, std::max(c_begin, c_end),
       [&](std::size_t c0, std::size_t c1) {
         for (std::size_t c = c0; c < c1; ++c)
           if (adj.incoming_offset[c] < adj.incoming_offset[c + 1])
-            incoming(c * block, std::min(n_particles, (c + 1) * block), adj.incoming_offset[c],
+            incoming(c * block, std::min(end, (c + 1) * block), adj.incoming_offset[c],
                      adj.incoming_offset[c + 1]);
       },
       1);

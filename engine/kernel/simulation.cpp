@@ -30,26 +30,35 @@ Simulation::Simulation(Model& model, const SimulationSettings& settings)
 void Simulation::add_load(std::unique_ptr<Load> load) { loads_.push_back(std::move(load)); }
 
 void Simulation::compute_forces() {
-  const BeamPassStats s =
+  const BeamPassTotals s =
       beam_pass(model_, adj_, settings_.fracture && started_,
                 settings_.contacts ? contacts_.parameters().stiffness_N_m : 0.0, &bond_damping_);
+  if (exchange_) exchange_->refresh_ghost_tags(model_);
   contact_onset_J_ += s.contact_onset_J;
   broken_total_ += s.newly_broken;
   broken_since_compact_ += s.newly_broken;
-  broken_energy_J_ += s.broken_energy_J + 0.5 * settings_.dt_s * s.broken_power_W;
-  const double h = settings_.dt_s;
+  broken_energy_J_ += s.broken_energy_J;
+  broken_power_W_ += s.broken_power_W;
   if (settings_.contacts) {
     // The last evaluation's loads just had their first half kick; see
     // Contacts::dissipative_load_rate for the two kicks' shares. The first step's kick starts
-    // from start()'s full-step velocities, hence its smaller weight.
+    // from start()'s full-step velocities, hence its smaller weight (1/8 instead of 3/8).
     if (started_) {
-      const double rate_weight = steps_ == 1 ? 1.0 / 8.0 : 3.0 / 8.0;
-      contact_dissipated_J_ += 0.5 * h * contact_power_W_ - rate_weight * h * h * contact_rate_;
+      contact_power_kicks_W_ += contact_power_W_;
+      for (int k = steps_ == 1 ? 1 : 3; k > 0; --k) contact_rate_eighths_ += contact_rate_;
     }
-    contact_power_W_ = contacts_.add_forces(model_, adj_, s.newly_broken > 0).dissipated_power_W;
+    contact_power_W_ =
+        contacts_.add_forces(model_, adj_, contacts_may_change(s.newly_broken)).power_sum_W;
   }
   for (auto& l : loads_) l->apply(time_s_, model_.particles);
-  if (settings_.contacts) contact_rate_ = contacts_.dissipative_load_rate(model_.particles);
+  if (settings_.contacts) contact_rate_ = contacts_.dissipative_load_rate_sum(model_);
+}
+
+void Simulation::renumber(const ParticleRenumbering& r) {
+  adj_.build(model_.particles.size(), model_.beams);
+  if (!bond_damping_.fx.empty()) bond_damping_.resize(model_.particles.size());
+  contacts_.reset();
+  for (auto& l : loads_) l->renumber(r, model_);
 }
 
 void Simulation::start() {
@@ -123,7 +132,7 @@ inline void drift_particle(ParticleStore& p, std::size_t i, double dt) {
 
 }  // namespace
 
-Simulation::KickLosses Simulation::kick(double factor) {
+Simulation::KickSums Simulation::kick(double factor) {
   // factor > 0: first half kick (damp, then kick); factor < 0 marks the second (kick, then damp).
   ParticleStore& p = model_.particles;
   const double h = 0.5 * settings_.dt_s;
@@ -131,17 +140,20 @@ Simulation::KickLosses Simulation::kick(double factor) {
   const double g = std::exp(-c * h);
   const bool first = factor > 0;
   const BondDampingSums* bond = bond_damping_.fx.empty() ? nullptr : &bond_damping_;
-  return blocked_reduce<KickLosses>(p.size(), [&](std::size_t b0, std::size_t b1) {
-    KickLosses lost;
-    if (bond)
-      for (std::size_t i = b0; i < b1; ++i) lost += half_kick<true>(p, bond, i, h, g, c > 0, first);
-    else
-      for (std::size_t i = b0; i < b1; ++i) lost += half_kick<false>(p, bond, i, h, g, c > 0, first);
-    return lost;
-  });
+  return blocked_reduce_in<KickSums, KickLosses>(
+      model_.owned_begin(), model_.owned_end(), [&](std::size_t b0, std::size_t b1) {
+        KickLosses lost;
+        if (bond)
+          for (std::size_t i = b0; i < b1; ++i)
+            lost += half_kick<true>(p, bond, i, h, g, c > 0, first);
+        else
+          for (std::size_t i = b0; i < b1; ++i)
+            lost += half_kick<false>(p, bond, i, h, g, c > 0, first);
+        return lost;
+      });
 }
 
-Simulation::KickLosses Simulation::kick_drift() {
+Simulation::KickSums Simulation::kick_drift() {
   // The first half kick and the drift in one sweep over the particle arrays (same arithmetic
   // per particle as kick(+1) followed by drift(), so the same bits).
   ParticleStore& p = model_.particles;
@@ -149,21 +161,22 @@ Simulation::KickLosses Simulation::kick_drift() {
   const double c = model_.material.damping_per_s;
   const double g = std::exp(-c * h);
   const BondDampingSums* bond = bond_damping_.fx.empty() ? nullptr : &bond_damping_;
-  return blocked_reduce<KickLosses>(p.size(), [&](std::size_t b0, std::size_t b1) {
-    KickLosses lost;
-    if (bond) {
-      for (std::size_t i = b0; i < b1; ++i) {
-        lost += half_kick<true>(p, bond, i, h, g, c > 0, true);
-        drift_particle(p, i, dt);
-      }
-    } else {
-      for (std::size_t i = b0; i < b1; ++i) {
-        lost += half_kick<false>(p, bond, i, h, g, c > 0, true);
-        drift_particle(p, i, dt);
-      }
-    }
-    return lost;
-  });
+  return blocked_reduce_in<KickSums, KickLosses>(
+      model_.owned_begin(), model_.owned_end(), [&](std::size_t b0, std::size_t b1) {
+        KickLosses lost;
+        if (bond) {
+          for (std::size_t i = b0; i < b1; ++i) {
+            lost += half_kick<true>(p, bond, i, h, g, c > 0, true);
+            drift_particle(p, i, dt);
+          }
+        } else {
+          for (std::size_t i = b0; i < b1; ++i) {
+            lost += half_kick<false>(p, bond, i, h, g, c > 0, true);
+            drift_particle(p, i, dt);
+          }
+        }
+        return lost;
+      });
 }
 
 void Simulation::compact_beams() {
@@ -174,18 +187,21 @@ void Simulation::compact_beams() {
 
 void Simulation::step() {
   if (!started_) start();
-  const KickLosses first = kick_drift();
+  const KickSums first = kick_drift();
   damping_dissipated_J_ += first.mass_damping_J;
   bond_damping_dissipated_J_ += first.bond_damping_J;
   time_s_ += settings_.dt_s;
   ++steps_;
+  if (exchange_)
+    if (const std::optional<ParticleRenumbering> moved = exchange_->refresh_ghosts(model_))
+      renumber(*moved);
   compute_forces();
-  const KickLosses second = kick(-1);
+  const KickSums second = kick(-1);
   damping_dissipated_J_ += second.mass_damping_J;
   bond_damping_dissipated_J_ += second.bond_damping_J;
   if (settings_.contacts) {  // the new loads' second half kick
-    const double h = settings_.dt_s;
-    contact_dissipated_J_ += 0.5 * h * contact_power_W_ - 0.125 * h * h * contact_rate_;
+    contact_power_kicks_W_ += contact_power_W_;
+    contact_rate_eighths_ += contact_rate_;
   }
   // Compaction renumbers beams, so it happens between steps, when no per-beam result is live.
   if (settings_.compact_every_steps > 0 && steps_ % settings_.compact_every_steps == 0 &&
@@ -195,39 +211,67 @@ void Simulation::step() {
 
 EnergyAccount Simulation::energy() {
   const ParticleStore& p = model_.particles;
-  EnergyAccount e;
-  const std::size_t n = p.size();
   // Translational and rotational kinetic energy in one pass over the velocities.
   struct Kinetic {
     double translational = 0, rotational = 0;
-    Kinetic& operator+=(const Kinetic& o) {
+  };
+  struct KineticSums {
+    ExactSum translational, rotational;
+    KineticSums& operator+=(const Kinetic& o) {
       translational += o.translational;
       rotational += o.rotational;
       return *this;
     }
   };
-  const Kinetic k = blocked_reduce<Kinetic>(n, [&](std::size_t b0, std::size_t b1) {
-    Kinetic s;
-    for (std::size_t i = b0; i < b1; ++i) {
-      if (p.inv_mass[i] > 0)
-        s.translational +=
-            0.5 * (p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i] + p.vz[i] * p.vz[i]) / p.inv_mass[i];
-      if (p.inv_inertia[i] > 0)
-        s.rotational +=
-            0.5 * (p.wx[i] * p.wx[i] + p.wy[i] * p.wy[i] + p.wz[i] * p.wz[i]) / p.inv_inertia[i];
-    }
-    return s;
-  });
-  e.kinetic_translational_J = k.translational;
-  e.kinetic_rotational_J = k.rotational;
-  e.beam_elastic_J = beam_elastic_energy(model_);
-  e.contact_J = settings_.contacts ? contacts_.elastic_energy(model_, adj_) : 0.0;
-  e.damping_dissipated_J = damping_dissipated_J_;
-  e.bond_damping_dissipated_J = bond_damping_dissipated_J_;
-  e.contact_dissipated_J = contact_dissipated_J_;
-  e.broken_beams_J = broken_energy_J_;
-  e.contact_onset_J = contact_onset_J_;
-  for (const auto& l : loads_) e.external_work_J += l->work_J();
+  const KineticSums k = blocked_reduce_in<KineticSums, Kinetic>(
+      model_.owned_begin(), model_.owned_end(), [&](std::size_t b0, std::size_t b1) {
+        Kinetic s;
+        for (std::size_t i = b0; i < b1; ++i) {
+          if (p.inv_mass[i] > 0)
+            s.translational +=
+                0.5 * (p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i] + p.vz[i] * p.vz[i]) / p.inv_mass[i];
+          if (p.inv_inertia[i] > 0)
+            s.rotational += 0.5 * (p.wx[i] * p.wx[i] + p.wy[i] * p.wy[i] + p.wz[i] * p.wz[i]) /
+                            p.inv_inertia[i];
+        }
+        return s;
+      });
+  // Every account this rank holds, then their sums over the ranks, in one exchange.
+  enum : std::size_t {
+    kTranslational, kRotational, kBeam, kContact, kDamping, kBondDamping, kContactPower,
+    kContactRate,
+    kBroken, kBrokenPower, kOnset, kBrokenCount, kLoads
+  };
+  std::vector<ExactSum> sums(kLoads + loads_.size());
+  sums[kTranslational] = k.translational;
+  sums[kRotational] = k.rotational;
+  sums[kBeam] = owned_beam_elastic_energy(model_, adj_);
+  if (settings_.contacts) sums[kContact] = contacts_.elastic_energy_sum(model_, adj_);
+  sums[kDamping] = damping_dissipated_J_;
+  sums[kBondDamping] = bond_damping_dissipated_J_;
+  sums[kContactPower] = contact_power_kicks_W_;
+  sums[kContactRate] = contact_rate_eighths_;
+  sums[kBroken] = broken_energy_J_;
+  sums[kBrokenPower] = broken_power_W_;
+  sums[kOnset] = contact_onset_J_;
+  sums[kBrokenCount] = ExactSum(static_cast<double>(broken_total_));
+  for (std::size_t l = 0; l < loads_.size(); ++l) sums[kLoads + l] = loads_[l]->work();
+  if (exchange_) exchange_->sum(sums);
+  broken_total_all_ranks_ = static_cast<std::uint64_t>(sums[kBrokenCount].value());
+
+  const double h = settings_.dt_s;
+  EnergyAccount e;
+  e.kinetic_translational_J = sums[kTranslational].value();
+  e.kinetic_rotational_J = sums[kRotational].value();
+  e.beam_elastic_J = sums[kBeam].value();
+  e.contact_J = 0.5 * sums[kContact].value();  // each pair was summed from both sides
+  e.damping_dissipated_J = sums[kDamping].value();
+  e.bond_damping_dissipated_J = sums[kBondDamping].value();
+  e.contact_dissipated_J =
+      0.25 * h * sums[kContactPower].value() - 0.125 * h * h * sums[kContactRate].value();
+  e.broken_beams_J = sums[kBroken].value() + 0.5 * h * sums[kBrokenPower].value();
+  e.contact_onset_J = sums[kOnset].value();
+  for (std::size_t l = 0; l < loads_.size(); ++l) e.external_work_J += sums[kLoads + l].value();
   if (started_) {
     // The scale is what was put in (initial energy, external work), never the current
     // mechanical energy: a diverging run must not grow its own yardstick.
@@ -242,8 +286,10 @@ EnergyAccount Simulation::energy() {
 bool Simulation::state_finite() const {
   const ParticleStore& p = model_.particles;
   double s = 0;
-  for (std::size_t i = 0; i < p.size(); ++i) s += p.px[i] + p.py[i] + p.pz[i] + p.vx[i] + p.vy[i] + p.vz[i];
-  return std::isfinite(s);
+  for (std::size_t i = model_.owned_begin(); i < model_.owned_end(); ++i)
+    s += p.px[i] + p.py[i] + p.pz[i] + p.vx[i] + p.vy[i] + p.vz[i];
+  const bool finite = std::isfinite(s);
+  return exchange_ ? exchange_->all(finite) : finite;
 }
 
 }  // namespace brisance

@@ -3,7 +3,11 @@
 // with mass-proportional damping applied as an exact exponential decay in each half kick.
 // One step: kick ½ + drift (one pass) → beam pass (forces, fracture, per-particle sums) →
 // contacts → loads → kick ½. The Simulation borrows the Model; it owns the adjacency, contacts
-// and energy accounts (no per-beam buffers).
+// and energy accounts (no per-beam buffers). It steps the model's owned particles; when the run
+// is split over ranks, a RankExchange keeps the ghosts current and adds up the accounts.
+//
+// The energy accounts are exact sums of per-block terms (ExactSum): the same bits for any thread
+// count and any split of the blocks over ranks.
 #include <cstdint>
 #include <memory>
 #include <vector>
@@ -12,7 +16,9 @@
 #include "engine/kernel/bond_damping.h"
 #include "engine/kernel/contacts.h"
 #include "engine/kernel/energy.h"
+#include "engine/common/exact_sum.h"
 #include "engine/kernel/load.h"
+#include "engine/kernel/rank_exchange.h"
 #include "engine/model/model.h"
 
 namespace brisance {
@@ -37,9 +43,22 @@ class Simulation {
     }
   };
 
+  /// The same, added exactly over the blocks (the same bits for any split of the blocks).
+  struct KickSums {
+    ExactSum mass_damping_J, bond_damping_J;
+    KickSums& operator+=(const KickLosses& o) {
+      mass_damping_J += o.mass_damping_J;
+      bond_damping_J += o.bond_damping_J;
+      return *this;
+    }
+  };
+
   Simulation(Model& model, const SimulationSettings& settings);
 
   void add_load(std::unique_ptr<Load> load);
+  /// For a run split over ranks (borrowed; null, the default, for one process). Set before
+  /// start(); the loads must already hold this rank's particles (Load::renumber).
+  void set_exchange(RankExchange* exchange) { exchange_ = exchange; }
   /// Call after setting initial velocities and loads: evaluates forces at t = 0 and opens the
   /// energy accounts (the balance is measured against this state).
   void start();
@@ -47,7 +66,9 @@ class Simulation {
 
   double time_s() const { return time_s_; }
   std::uint64_t steps() const { return steps_; }
-  std::uint64_t broken_beams() const { return broken_total_; }
+  /// Beams broken so far: on one process the current count, over ranks the count at the last
+  /// energy() (run_until ends on one, so a finished run's count is current).
+  std::uint64_t broken_beams() const { return exchange_ ? broken_total_all_ranks_ : broken_total_; }
   double dt_s() const { return settings_.dt_s; }
   const Adjacency& adjacency() const { return adj_; }
   const Contacts& contacts() const { return contacts_; }
@@ -55,34 +76,45 @@ class Simulation {
 
   /// Energy accounts at the current step (walks all beams: not for every step).
   EnergyAccount energy();
-  /// False if any position or velocity is not finite.
+  /// False if any owned position or velocity is not finite (on any rank).
   bool state_finite() const;
 
  private:
   void compute_forces();
-  KickLosses kick(double factor);  // second half kick; energy the dampings removed in it
-  KickLosses kick_drift();  // first half kick and drift in one pass; the same losses
+  KickSums kick(double factor);  // second half kick; energy the dampings removed in it
+  KickSums kick_drift();  // first half kick and drift in one pass; the same losses
   void compact_beams();
+  /// The local layout changed (halo rebuilt): rebuilds what holds particle or beam ids.
+  void renumber(const ParticleRenumbering& r);
+  bool contacts_may_change(std::uint64_t newly_broken) const {
+    return newly_broken > 0 || exchange_ != nullptr;  // a ghost's tag can change with no local break
+  }
 
   Model& model_;
   SimulationSettings settings_;
   Adjacency adj_;
   Contacts contacts_;
   std::vector<std::unique_ptr<Load>> loads_;
+  RankExchange* exchange_ = nullptr;
   double time_s_ = 0;
   std::uint64_t steps_ = 0;
   std::uint64_t broken_total_ = 0;
   std::uint64_t broken_since_compact_ = 0;
-  double damping_dissipated_J_ = 0;
+  std::uint64_t broken_total_all_ranks_ = 0;
+  ExactSum damping_dissipated_J_;
   /// Bond damping loads of the last force evaluation (empty when the material has none).
   BondDampingSums bond_damping_;
-  double bond_damping_dissipated_J_ = 0;
-  double contact_dissipated_J_ = 0;
-  double broken_energy_J_ = 0;
-  double contact_onset_J_ = 0;
-  /// The live contact loads' dissipated power at their evaluation and their
-  /// Contacts::dissipative_load_rate.
-  double contact_power_W_ = 0, contact_rate_ = 0;
+  ExactSum bond_damping_dissipated_J_;
+  /// Broken beams: their elastic energy, and the power of their loads at the break (booked as
+  /// ½Δt·P, see BeamPassStats::broken_power_W).
+  ExactSum broken_energy_J_, broken_power_W_;
+  ExactSum contact_onset_J_;
+  /// Contact dissipation (Contacts::dissipative_load_rate): the sums, over both half kicks of
+  /// every evaluation, of the contact power P (each pair counted from both sides, so 2P) and of
+  /// the load rate Q in eighths (weights 1 and 3); the dissipated work is ¼Δt·that − Δt²/8·this.
+  ExactSum contact_power_kicks_W_, contact_rate_eighths_;
+  /// The live contact loads' power (2P) and load rate Q at their evaluation, this rank's share.
+  ExactSum contact_power_W_, contact_rate_;
   double initial_total_J_ = 0;
   double energy_scale_J_ = 0;
   bool started_ = false;

@@ -77,6 +77,17 @@ BoreholePressure::BoreholePressure(const ParticleStore& p, const BoreholeSetting
   if (post_.empty()) post_closed_ = true;
 }
 
+void BoreholePressure::renumber(const ParticleRenumbering& r, const Model&) {
+  // The tributary area, the window ends and the charge geometry came from the whole wall.
+  const std::vector<std::size_t> wall_kept = r.apply(wall_);
+  keep_entries(wall_arrival_s_, wall_kept);
+  wall_work_.keep(wall_kept);
+  const std::vector<std::size_t> post_kept = r.apply(post_);
+  keep_entries(post_start_s_, post_kept);
+  keep_entries(post_area_m2_, post_kept);
+  post_work_.keep(post_kept);
+}
+
 double BoreholePressure::arrival_time_s(double z_m) const {
   return (std::clamp(z_m, s_.z_rear_m, z_charge_end_m_) - s_.z_rear_m) / s_.vod_m_s;
 }

@@ -64,7 +64,13 @@ class BoreholePressure : public Load {
   BoreholePressure(const ParticleStore& p, const BoreholeSettings& s, PressureFn pressure_Pa,
                    double P_peak_Pa);
   void apply(double t_s, ParticleStore& p) override;
-  double work_J() const override { return wall_work_.work_J() + post_work_.work_J(); }
+  double work_J() const override { return work().value(); }
+  ExactSum work() const override {
+    ExactSum w = wall_work_.work();
+    w += post_work_.work();
+    return w;
+  }
+  void renumber(const ParticleRenumbering& r, const Model& m) override;
 
   const std::vector<std::uint32_t>& wall_particles() const { return wall_; }
   double wall_area_m2() const { return wall_area_m2_; }

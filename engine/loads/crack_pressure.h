@@ -45,6 +45,8 @@ class CrackPressure : public Load {
                 const BeamStore* body = nullptr);
   void apply(double t_s, ParticleStore& p) override { surfaces_->apply(t_s, p); }
   double work_J() const override { return surfaces_->work_J(); }
+  ExactSum work() const override { return surfaces_->work(); }
+  void renumber(const ParticleRenumbering& r, const Model& m) override { surfaces_->renumber(r, m); }
   const SurfacePressure& surfaces() const { return *surfaces_; }
   double P_conf_Pa() const { return s_.p0 * s_.P_app_Pa; }
 

@@ -24,6 +24,12 @@ class Inflation : public Load {
   Inflation(const ParticleStore& p, const InflationSettings& s);
   void apply(double t_s, ParticleStore& p) override;
   double work_J() const override { return work_.work_J(); }
+  ExactSum work() const override { return work_.work(); }
+  void renumber(const ParticleRenumbering& r, const Model&) override {
+    const std::vector<std::size_t> kept = r.apply(particles_);
+    keep_entries(mass_kg_, kept);
+    work_.keep(kept);
+  }
 
  private:
   InflationSettings s_;

@@ -1,5 +1,9 @@
 #include "engine/loads/planar_constraint.h"
 
+#include <algorithm>
+
+#include "engine/kernel/parallel.h"
+
 #include <cmath>
 
 #include "engine/loads/quiet_boundary.h"
@@ -8,7 +12,12 @@ namespace brisance {
 
 void PlanarConstraint::apply(double, ParticleStore& p) {
   double removed_J = 0;
-  for (std::size_t i = 0; i < p.size(); ++i) {
+  const std::size_t end = std::min(end_, p.size());
+  for (std::size_t i = begin_; i < end; ++i) {
+    if (i > begin_ && i % kBlock == 0) {
+      work_.add(-removed_J);
+      removed_J = 0;
+    }
     p.fz[i] = 0;
     p.tx[i] = 0;
     p.ty[i] = 0;
@@ -22,7 +31,7 @@ void PlanarConstraint::apply(double, ParticleStore& p) {
       p.wy[i] = 0;
     }
   }
-  work_J_ -= removed_J;
+  work_.add(-removed_J);
 }
 
 double in_plane_p_wave_speed_m_s(const Model& m) {

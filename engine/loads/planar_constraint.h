@@ -13,6 +13,8 @@
 // FEM disks have no such mode either.
 // work_J(): minus the kinetic energy removed by zeroing velocities (zero while the slab stays
 // flat: the removed force then does no work, since v_z = 0).
+#include <limits>
+
 #include "engine/kernel/load.h"
 #include "engine/model/model.h"
 
@@ -21,10 +23,17 @@ namespace brisance {
 class PlanarConstraint : public Load {
  public:
   void apply(double t_s, ParticleStore& p) override;
-  double work_J() const override { return work_J_; }
+  double work_J() const override { return work_.value(); }
+  ExactSum work() const override { return work_; }
+  void renumber(const ParticleRenumbering&, const Model& m) override {
+    begin_ = m.owned_begin();
+    end_ = m.owned_end();
+  }
 
  private:
-  double work_J_ = 0;
+  // The particles held: all of the store, or a rank's owned range (whole blocks of kBlock).
+  std::size_t begin_ = 0, end_ = std::numeric_limits<std::size_t>::max();
+  ExactSum work_;  // the removed kinetic energy is summed per block of particles, then exactly
 };
 
 /// Long-wave P speed of an in-plane (2D) beam network from affine deformation:

@@ -54,6 +54,8 @@ class QuietBoundary : public Load {
 
   void apply(double t_s, ParticleStore& p) override;
   double work_J() const override { return work_.work_J(); }
+  ExactSum work() const override { return work_.work(); }
+  void renumber(const ParticleRenumbering& r, const Model&) override { work_.keep(r.apply(particles_)); }
   const std::vector<std::uint32_t>& particles() const { return particles_; }
   double eta_normal_N_s_m() const { return eta_n_; }  ///< per particle
   double eta_tangential_N_s_m() const { return eta_t_; }

@@ -25,6 +25,7 @@ SurfacePressure::SurfacePressure(std::vector<PressurePatch> patches, const BeamS
       throw InputError(field + "/t_off_s", "surface pressure: patch " + std::to_string(k) +
                                                " ends before it starts; allowed t_off >= t_on");
     first_slot_.push_back(slots);
+    share_count_.push_back(pp.face.particles.size());
     slots += pp.face.particles.size();
   }
   closed_.assign(patches_.size(), 0);
@@ -70,7 +71,8 @@ void SurfacePressure::apply(double t_s, ParticleStore& p) {
     const std::size_t n = pp.face.particles.size();
     if (n == 0) continue;
     const bool on = t_s >= pp.t_on_s && t_s < pp.t_off_s;
-    const Vec3 f = on ? (-pp.pressure_Pa * pp.face.area_m2 / n) * pp.face.outward_normal : Vec3{};
+    const Vec3 f =
+        on ? (-pp.pressure_Pa * pp.face.area_m2 / share_count_[k]) * pp.face.outward_normal : Vec3{};
     for (std::size_t j = 0; j < n; ++j) {
       const std::uint32_t i = pp.face.particles[j];
       const Vec3 fi = detached_[k][j] ? Vec3{} : f;
@@ -82,6 +84,20 @@ void SurfacePressure::apply(double t_s, ParticleStore& p) {
     // One zero-force record after the window closes completes the trapezoid.
     if (t_s >= pp.t_off_s) closed_[k] = 1;
   }
+}
+
+void SurfacePressure::renumber(const ParticleRenumbering& r, const Model& m) {
+  if (body_) body_ = &m.beams;
+  std::vector<std::size_t> all_kept;
+  std::size_t slots = 0;
+  for (std::size_t k = 0; k < patches_.size(); ++k) {
+    const std::vector<std::size_t> kept = r.apply(patches_[k].face.particles);
+    keep_entries(detached_[k], kept);
+    for (std::size_t x : kept) all_kept.push_back(first_slot_[k] + x);
+    first_slot_[k] = slots;
+    slots += kept.size();
+  }
+  work_.keep(all_kept);
 }
 
 SurfaceFace box_face(const ParticleStore& p, int axis, bool high, double depth_m) {

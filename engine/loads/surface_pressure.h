@@ -39,6 +39,9 @@ class SurfacePressure : public Load {
   explicit SurfacePressure(std::vector<PressurePatch> patches, const BeamStore* body = nullptr);
   void apply(double t_s, ParticleStore& p) override;
   double work_J() const override { return work_.work_J(); }
+  ExactSum work() const override { return work_.work(); }
+  /// Each patch keeps its area and its particle count n (a face particle's share stays area/n).
+  void renumber(const ParticleRenumbering& r, const Model& m) override;
   const std::vector<PressurePatch>& patches() const { return patches_; }
   /// Face particles (counted once per patch) released because they lost all their beams.
   std::size_t detached_count() const;
@@ -56,6 +59,7 @@ class SurfacePressure : public Load {
   int calls_since_check_ = 0;
   std::vector<PressurePatch> patches_;
   std::vector<std::size_t> first_slot_;
+  std::vector<std::size_t> share_count_;  ///< per patch: the face's particle count as built
   std::vector<unsigned char> closed_;
   WorkMeter work_;
 };

@@ -2,10 +2,14 @@
 // Work of a set of per-particle forces, integrated with the trapezoidal rule over each
 // particle's displacement: W += ½(F_n + F_{n−1})·(x_n − x_{n−1}). With the kick–drift–kick
 // leapfrog this is the discrete work that closes the energy balance (as in PointForces).
+// The terms are added exactly (ExactSum), so the work of a load split over ranks is the same
+// number whichever rank holds which slot.
 #include <cstddef>
 #include <vector>
 
+#include "engine/common/exact_sum.h"
 #include "engine/common/vec3.h"
+#include "engine/model/renumbering.h"
 
 namespace brisance {
 
@@ -19,17 +23,24 @@ class WorkMeter {
   }
   /// Records force f at position x for slot k (one call per slot per step, fixed order).
   void record(std::size_t k, Vec3 f, Vec3 x) {
-    if (seen_[k]) work_J_ += dot(0.5 * (f + last_force_[k]), x - last_position_[k]);
+    if (seen_[k]) work_.add(dot(0.5 * (f + last_force_[k]), x - last_position_[k]));
     last_force_[k] = f;
     last_position_[k] = x;
     seen_[k] = 1;
   }
-  double work_J() const { return work_J_; }
+  double work_J() const { return work_.value(); }
+  const ExactSum& work() const { return work_; }
+  /// Keeps the slots at `kept` (see ParticleRenumbering::apply), with their history.
+  void keep(const std::vector<std::size_t>& kept) {
+    keep_entries(last_force_, kept);
+    keep_entries(last_position_, kept);
+    keep_entries(seen_, kept);
+  }
 
  private:
   std::vector<Vec3> last_force_, last_position_;
   std::vector<unsigned char> seen_;
-  double work_J_ = 0;
+  ExactSum work_;
 };
 
 }  // namespace brisance

@@ -1,5 +1,9 @@
 #pragma once
 // A scene's discrete model: particles, beams, and the constants the kernel needs.
+#include <algorithm>
+#include <cstddef>
+#include <limits>
+
 #include "engine/model/beam_store.h"
 #include "engine/model/particle_store.h"
 
@@ -21,11 +25,27 @@ struct Material {
   double G_Pa() const { return E_Pa / (2.0 * (1.0 + nu)); }
 };
 
+/// The particles whose motion this process computes: [begin, end) of the store. A run on one
+/// process owns them all. Under domain decomposition (engine/parallel) a rank owns a range of
+/// whole particle blocks of the scene's global order; the other entries are ghost copies of
+/// neighbouring ranks' particles, kept current by the halo exchange and never stepped here, and
+/// inert padding before them. `begin` is then a multiple of the kernel's block size, so the
+/// owned blocks are blocks of the global order and every per-block sum has the same terms.
+struct OwnedRange {
+  std::size_t begin = 0;
+  std::size_t end = std::numeric_limits<std::size_t>::max();  ///< clipped to the store's size
+};
+
 struct Model {
   ParticleStore particles;
   BeamStore beams;
   BeamSection section;
   Material material;
+  OwnedRange owned;
+
+  std::size_t owned_begin() const { return std::min(owned.begin, particles.size()); }
+  std::size_t owned_end() const { return std::min(owned.end, particles.size()); }
+  bool owns(std::size_t i) const { return i >= owned.begin && i < owned_end(); }
 };
 
 /// Which beams each particle block handles, for a beam pass that stores no per-beam results.

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <algorithm>
 #include <cstring>
 #include <random>
 
@@ -67,6 +68,8 @@ struct Reference {
         const double cut = p.radius[i] + p.radius[j] + kSkin_m;
         if (dx * dx + dy * dy + dz * dz < cut * cut) nbr.push_back(j);
       });
+      // The kernel sums a candidate's partners in ascending id.
+      std::sort(nbr.begin() + offset.back(), nbr.end());
       offset.push_back(static_cast<std::uint32_t>(nbr.size()));
     }
   }
@@ -78,33 +81,36 @@ struct Reference {
       for (std::size_t mi = m0; mi < m1; ++mi) {
         const std::uint32_t i = members[mi];
         Vec3 f, t;
+        double power = 0;  // per candidate, then added exactly, as the kernel books it
         for (std::uint32_t e = offset[mi]; e < offset[mi + 1]; ++e) {
           const PairLoad l = pair_load(p, c, i, nbr[e]);
           if (!l.touching || adj.bonded(m.beams, i, nbr[e])) continue;
           f += l.force_i;
           t += l.torque_i;
-          block.dissipated_power_W += l.power_W;
+          power += l.power_W;
           ++block.active_pairs;
         }
+        block.power_sum_W += power;
         p.fx[i] += f.x; p.fy[i] += f.y; p.fz[i] += f.z;
         p.tx[i] += t.x; p.ty[i] += t.y; p.tz[i] += t.z;
       }
       return block;
     });
-    s.dissipated_power_W *= 0.5;
+    s.dissipated_power_W = 0.5 * s.power_sum_W.value();
     s.active_pairs /= 2;
     return s;
   }
   double elastic_energy(const Model& m, const Adjacency& adj, const ContactParameters& c) const {
-    return 0.5 * blocked_sum(members.size(), [&](std::size_t m0, std::size_t m1) {
-             double e = 0;
-             for (std::size_t mi = m0; mi < m1; ++mi)
-               for (std::uint32_t x = offset[mi]; x < offset[mi + 1]; ++x) {
-                 const PairLoad l = pair_load(m.particles, c, members[mi], nbr[x]);
-                 if (l.touching && !adj.bonded(m.beams, members[mi], nbr[x])) e += l.energy_J;
-               }
-             return e;
-           });
+    ExactSum sum;
+    for (std::size_t mi = 0; mi < members.size(); ++mi) {
+      double e = 0;
+      for (std::uint32_t x = offset[mi]; x < offset[mi + 1]; ++x) {
+        const PairLoad l = pair_load(m.particles, c, members[mi], nbr[x]);
+        if (l.touching && !adj.bonded(m.beams, members[mi], nbr[x])) e += l.energy_J;
+      }
+      sum += e;
+    }
+    return 0.5 * sum.value();
   }
 };
 
