@@ -32,6 +32,15 @@ find_package(PkgConfig REQUIRED)
 # compile definitions (OpenSSL/zlib/brotli support), which must match the library's build.
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 find_path(VALIJSON_INCLUDE_DIR valijson/validator.hpp REQUIRED)
+# Domain decomposition over MPI ranks (engine/parallel): on by default when Open MPI is found;
+# -DBRISANCE_MPI=OFF builds the one-process engine only.
+find_package(MPI QUIET COMPONENTS CXX)
+option(BRISANCE_MPI "Split a run over MPI ranks (mpirun -np R brisance run)" ${MPI_CXX_FOUND})
+if(BRISANCE_MPI)
+  find_package(MPI REQUIRED COMPONENTS CXX)
+  find_program(BRISANCE_MPIEXEC NAMES mpirun mpiexec REQUIRED)
+endif()
+message(STATUS "brisance: MPI domain decomposition ${BRISANCE_MPI}")
 
 execute_process(COMMAND git rev-parse --short HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
                 OUTPUT_VARIABLE BRISANCE_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)

@@ -11,6 +11,7 @@ packages=(
   libeigen3-dev libtbb-dev nlohmann-json3-dev libcpp-httplib-dev libsqlite3-dev
   libvalijson-dev libgtest-dev libgmock-dev libbenchmark-dev libboost-math-dev
   sqlite3 curl librsvg2-bin python3-vtk9
+  libopenmpi-dev openmpi-bin
 )
 # --with-slow: also what the slow tests and the benchmarks use (headless Chromium for the
 # job-page screenshot, wrk for the HTTP load test, Yade and LAMMPS with GNU time for

@@ -31,6 +31,11 @@ brisance_area(api DEPS brisance_io brisance_scene brisance_kernel brisance_loads
 target_compile_definitions(brisance_io PUBLIC BRISANCE_SCHEMA_DIR="${PROJECT_SOURCE_DIR}/schemas")
 
 brisance_area(verify DEPS brisance_api)
+if(BRISANCE_MPI)
+  brisance_area(parallel DEPS brisance_api MPI::MPI_CXX)
+  # The C API only (the C++ bindings are deprecated).
+  target_compile_definitions(brisance_parallel PUBLIC OMPI_SKIP_MPICXX=1 MPICH_SKIP_MPICXX=1)
+endif()
 
 add_library(brisance_engine INTERFACE)
 target_link_libraries(brisance_engine INTERFACE brisance_api brisance_verify)
@@ -38,3 +43,9 @@ target_link_libraries(brisance_engine INTERFACE brisance_api brisance_verify)
 file(GLOB app_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/apps/*.cpp)
 add_executable(brisance ${app_srcs})
 target_link_libraries(brisance PRIVATE brisance_engine brisance_server)
+if(BRISANCE_MPI)
+  target_link_libraries(brisance PRIVATE brisance_parallel)
+  target_compile_definitions(brisance PRIVATE BRISANCE_MPI=1)
+else()
+  target_compile_definitions(brisance PRIVATE BRISANCE_MPI=0)
+endif()

@@ -148,29 +148,35 @@ std::unique_ptr<Load> quiet_mantle(const json& scene, const Model& model) {
 }  // namespace
 
 void add_job_loads(const json& job, Model& model, Simulation& sim) {
+  for (auto& l : job_loads(job, model)) sim.add_load(std::move(l));
+}
+
+std::vector<std::unique_ptr<Load>> job_loads(const json& job, Model& model) {
+  std::vector<std::unique_ptr<Load>> out;
   const json& load = job["load"];
   const json& scene = job["scene"];
   const std::string kind = load["kind"].get<std::string>();
   if (kind == "borehole") {
-    sim.add_load(with_job_pointers([&] { return borehole(load, scene, model); }));
+    out.push_back(with_job_pointers([&] { return borehole(load, scene, model); }));
   } else if (kind == "inflation") {
     InflationSettings s;  // axis on z through x = y = 0, as the scene builds cylinders
     s.rate_m_per_s3 = load["inflation_rate_N_per_kg_s"].get<double>();
-    sim.add_load(with_job_pointers(
+    out.push_back(with_job_pointers(
         [&]() -> std::unique_ptr<Load> { return std::make_unique<Inflation>(model.particles, s); }));
   } else if (kind == "grinding") {
     GrindingSettings s;
     s.axial_rate_m_per_s3 = load["axial_rate_N_per_kg_s"].get<double>();
     s.tangential_rate_m_per_s3 = load["tangential_rate_N_per_kg_s"].get<double>();
-    sim.add_load(with_job_pointers(
+    out.push_back(with_job_pointers(
         [&]() -> std::unique_ptr<Load> { return std::make_unique<Grinding>(model.particles, s); }));
   } else if (kind == "crack_pressure") {
-    sim.add_load(with_job_pointers([&] { return crack_pressure(load, scene, model); }));
+    out.push_back(with_job_pointers([&] { return crack_pressure(load, scene, model); }));
   }
   if (scene["quiet_mantle"].get<bool>())
-    sim.add_load(with_job_pointers([&] { return quiet_mantle(scene, model); }));
+    out.push_back(with_job_pointers([&] { return quiet_mantle(scene, model); }));
   // Last: it removes the out-of-plane part of everything added before it.
-  if (scene["kind"] == "disk") sim.add_load(std::make_unique<PlanarConstraint>());
+  if (scene["kind"] == "disk") out.push_back(std::make_unique<PlanarConstraint>());
+  return out;
 }
 
 }  // namespace brisance

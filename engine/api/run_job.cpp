@@ -13,6 +13,7 @@
 #include "engine/api/bands.h"
 #include "engine/api/disk_analysis.h"
 #include "engine/api/load_factory.h"
+#include "engine/api/rank_split.h"
 #include "engine/api/state_hash.h"
 #include "engine/common/version.h"
 #include "engine/io/job_schema.h"
@@ -126,8 +127,11 @@ json run_job(const json& job_in, const RunControl& control) {
   result["status"] = "succeeded";
   result["error"] = nullptr;
   result["job"] = job;
+  RankSplit* const split = control.ranks;
+  const bool root = !split || split->rank() == 0;
   result["provenance"] = {{"version", version()}, {"git_commit", git_commit()},
                           {"seed", seed},         {"threads", threads},
+                          {"ranks", split ? split->ranks() : 1},
                           {"job_hash", job_hash(job)}};
 
   std::vector<std::uint64_t> sizes;
@@ -145,12 +149,13 @@ json run_job(const json& job_in, const RunControl& control) {
     o.particles = model.particles.size();
     // Band membership is where a particle started: taken before the run moves it.
     const std::vector<double> distance0_m =
-        bands ? axial_distances_m(model.particles) : std::vector<double>{};
+        bands && root ? axial_distances_m(model.particles) : std::vector<double>{};
     std::optional<DiskRecorder> disk0;
-    if (job["scene"]["kind"] == "disk") disk0.emplace(job["scene"], model);
+    if (job["scene"]["kind"] == "disk" && root) disk0.emplace(job["scene"], model);
     // Snapshots show the first packing only.
-    std::optional<VtkSchedule> vtk =
-        rep == 0 ? VtkSchedule::for_job(job["output"], control.output_dir, model) : std::nullopt;
+    std::optional<VtkSchedule> vtk = rep == 0 && root
+                                         ? VtkSchedule::for_job(job["output"], control.output_dir, model)
+                                         : std::nullopt;
     const json& load = job["load"];
     if (load["kind"] == "expansion")
       set_expansion_velocity(model.particles, load["strain_rate_per_s"].get<double>());
@@ -171,8 +176,13 @@ json run_job(const json& job_in, const RunControl& control) {
     settings.dt_s = o.dt_s;
     settings.neighbor_skin_m = run["neighbor_skin_fraction"].get<double>() * summary.d_min_m;
     settings.compact_every_steps = run["compact_every_steps"].get<int>();
-    Simulation sim(model, settings);
-    add_job_loads(job, model, sim);
+    std::vector<std::unique_ptr<Load>> loads = job_loads(job, model);
+    // Over several ranks each keeps its part of the scene (and of the loads) from here on.
+    std::unique_ptr<RankPart> part =
+        split ? split->split(model, loads, settings.neighbor_skin_m, settings.dt_s) : nullptr;
+    Simulation sim(part ? part->model() : model, settings);
+    if (part) sim.set_exchange(&part->exchange());
+    for (auto& l : loads) sim.add_load(std::move(l));
 
     const auto rep_t0 = clock_type::now();
     RunLoopSettings loop;
@@ -181,8 +191,17 @@ json run_job(const json& job_in, const RunControl& control) {
     loop.check_every_steps = 50;
     const double interval_s = control.progress_interval_s;
     loop.on_check = [&](const Simulation& s, const EnergyAccount&) {
-      if (control.cancel && control.cancel->load()) return false;
-      if (vtk) vtk->on_check(model, s.steps(), s.time_s());
+      const bool cancelled = control.cancel && control.cancel->load();
+      if (split ? split->any(cancelled) : cancelled) return false;
+      if (part) {
+        // Snapshots need the whole model: gathered to rank 0 when one is due.
+        if (split->any(vtk && vtk->due(s.time_s()))) {
+          const Model whole = part->gather();
+          if (vtk) vtk->on_check(whole, s.steps(), s.time_s());
+        }
+      } else if (vtk) {
+        vtk->on_check(model, s.steps(), s.time_s());
+      }
       const auto now = clock_type::now();
       if (control.on_progress &&
           (std::chrono::duration<double>(now - last_progress).count() >= interval_s ||
@@ -209,6 +228,17 @@ json run_job(const json& job_in, const RunControl& control) {
     o.energy = o.run.energy;
     o.steps = sim.steps();
     o.broken = sim.broken_beams();
+    if (part) {
+      // The analysis below runs on rank 0, on the whole model in the global order.
+      model = part->gather();
+      json decomposition = part->summary();
+      if (root) result["decomposition"] = std::move(decomposition);
+      if (!root) {
+        outcomes.push_back(std::move(o));
+        if (outcomes.back().run.status != RunStatus::completed) break;
+        continue;
+      }
+    }
     o.state_hash = state_hash(model.particles);
     if (vtk) {
       vtk->at_end(model, sim.steps(), sim.time_s());
@@ -233,6 +263,13 @@ json run_job(const json& job_in, const RunControl& control) {
     if (outcomes.back().run.status != RunStatus::completed) break;
   }
 
+  if (!root) {
+    // Rank 0 writes the result; the others end with the same outcome.
+    const RunOutcome& last = outcomes.back().run;
+    if (last.status == RunStatus::cancelled) throw RunCancelled("cancelled", json::object());
+    if (last.status != RunStatus::completed) throw RunFailure(last.reason, json::object());
+    return json::object();
+  }
   const ReplicaOutcome& first = outcomes.front();
   result["scene"] = first.scene_summary;
   result["dt_s"] = first.dt_s;

@@ -11,6 +11,10 @@
 #include "engine/model/model.h"
 
 namespace brisance {
+class RankSplit;
+}
+
+namespace brisance {
 
 struct Progress {
   double fraction = 0;            ///< 0–1
@@ -31,6 +35,9 @@ struct RunControl {
   /// Directory for the job's VTK snapshots (output.vtk_times_us, output.vtk_final): DIR/vtk/
   /// step_<n>.vtp and DIR/snapshots.pvd. Empty: no snapshots are written (the job service).
   std::string output_dir;
+  /// Set when the run is shared by several MPI ranks (engine/apps passes engine/parallel's);
+  /// then rank 0 alone returns the result (the others an empty object) and reports progress.
+  RankSplit* ranks = nullptr;
 };
 
 /// The run failed (instability, NaN, energy blow-up, cancellation); `result` holds what was

@@ -7,6 +7,7 @@
 #include <atomic>
 #include <cmath>
 #include <csignal>
+#include <cstdlib>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -15,12 +16,17 @@
 #include <vector>
 
 #include "engine/api/run_job.h"
+#include "engine/api/rank_split.h"
 #include "engine/apps/cli_args.h"
 #include "engine/common/error.h"
 #include "engine/io/job_schema.h"
 #include "engine/io/json_file.h"
 #include "engine/io/overrides.h"
 #include "engine/io/result_file.h"
+#if BRISANCE_MPI
+#include "engine/parallel/comm.h"
+#include "engine/parallel/mpi_run.h"
+#endif
 
 namespace brisance {
 namespace {
@@ -44,7 +50,12 @@ constexpr const char* kRunUsage =
     "\n"
     "Progress goes to stderr, a summary to stdout. Exit 0 ok, 2 bad job or option (nothing is\n"
     "written), 3 the run failed (the partial result is written, with status \"failed\").\n"
-    "Ctrl-C stops the run cleanly; a second Ctrl-C kills it.\n";
+    "Ctrl-C stops the run cleanly; a second Ctrl-C kills it.\n"
+    "\n"
+    "Over several processes: mpirun -np R brisance run JOB.json [--threads T] splits the scene\n"
+    "into R subdomains (T OpenMP threads each); the result has the same state_hash as on one\n"
+    "process. Rank 0 writes the result and the progress; a failure on any rank stops all with\n"
+    "its reason (docs/mpi.md).\n";
 
 struct RunOptions {
   std::string job_path;
@@ -211,15 +222,17 @@ void print_summary(const json& result, const fs::path& written) {
               number_text(result, "/timing/particle_steps_per_s", "%.3g").c_str());
 }
 
-}  // namespace
+/// True when mpirun (Open MPI, or another PMI launcher) started this process.
+bool launched_by_mpirun() {
+  for (const char* v : {"OMPI_COMM_WORLD_SIZE", "PMIX_RANK", "PMI_RANK", "PMI_SIZE"})
+    if (std::getenv(v)) return true;
+  return false;
+}
 
-int cmd_run(int argc, char** argv) {
-  const RunOptions options = parse_options(argc, argv);
-  if (options.help) {
-    std::fputs(kRunUsage, stdout);
-    return 0;
-  }
-
+/// One run: on one process (`split` null), or as one rank of several (rank 0 alone reports and
+/// writes; the calls into run_job are the same on every rank).
+int run_once(const RunOptions& options, RankSplit* split) {
+  const bool root = !split || split->rank() == 0;
   json job = read_job(options.job_path);
   if (!job.is_object()) throw InputError("/", "a job must be a JSON object ({...})");
   for (const auto& assignment : options.sets) apply_override(job, assignment);
@@ -228,15 +241,17 @@ int cmd_run(int argc, char** argv) {
   const fs::path out_dir = options.out_dir.empty()
                                ? fs::path("runs") / sanitize_name(validated["name"].get<std::string>())
                                : fs::path(options.out_dir);
-  check_out_dir(out_dir);
+  if (root) check_out_dir(out_dir);
 
   ProgressLine progress(validated.value("replicas", 1));
   RunControl control;
   control.threads = options.threads;
   control.progress_interval_s = validated["run"]["progress_interval_s"].get<double>();
   control.cancel = &g_cancel;
-  control.output_dir = out_dir.string();  // VTK snapshots, when the job's output asks for them
-  if (!options.quiet) control.on_progress = [&progress](const Progress& p) { progress.update(p); };
+  control.ranks = split;
+  if (root) control.output_dir = out_dir.string();  // VTK snapshots, when the job asks for them
+  if (!options.quiet && root)
+    control.on_progress = [&progress](const Progress& p) { progress.update(p); };
 
   g_cancel.store(false);
   SigintGuard sigint;
@@ -245,6 +260,7 @@ int cmd_run(int argc, char** argv) {
     result = run_job(validated, control);
   } catch (const RunFailure& failure) {
     progress.finish();
+    if (!root) return 3;  // every rank ends the same way; rank 0 writes and tells
     json partial = failure.result();
     if (!partial.is_object()) partial = json::object();
     if (!partial.contains("status")) partial["status"] = "failed";
@@ -256,6 +272,7 @@ int cmd_run(int argc, char** argv) {
     return 3;
   }
   progress.finish();
+  if (!root) return 0;
 
   const fs::path written = write_result(out_dir, result);
   if (!options.quiet) {
@@ -265,6 +282,58 @@ int cmd_run(int argc, char** argv) {
   }
   print_summary(result, written);
   return 0;
+}
+
+#if BRISANCE_MPI
+/// One rank of `mpirun -np R brisance run`. A failure that not every rank meets (a rank out of
+/// memory, a message that failed) would leave the others waiting forever: the failing rank tells
+/// rank 0 (which is then told at its next wait), rank 0 writes what it can and ends every rank.
+int run_as_rank(const RunOptions& options) {
+  parallel::MpiSession session;
+  parallel::Comm comm;
+  if (comm.size() == 1) return run_once(options, nullptr);
+  parallel::MpiRankSplit split(comm);
+  int code = 3;
+  std::string reason;
+  try {
+    return run_once(options, &split);
+  } catch (const parallel::RankFailure& e) {
+    reason = e.what();
+  } catch (const InputError& e) {
+    code = 2;
+    reason = e.pointer() + ": " + e.what();
+  } catch (const std::exception& e) {
+    reason = e.what();
+  }
+  if (comm.rank() != 0) {
+    comm.report_failure(reason);
+    // Rank 0 ends the job; should it be unable to, this rank does after a grace period.
+    for (int waited_s = 0; waited_s < 60; ++waited_s) ::sleep(1);
+    comm.abort(code);
+  }
+  std::fprintf(stderr, "%s: %s\n", code == 2 ? "error" : "run failed", reason.c_str());
+  comm.abort(code);
+}
+#endif
+
+}  // namespace
+
+int cmd_run(int argc, char** argv) {
+  const RunOptions options = parse_options(argc, argv);
+  if (options.help) {
+    std::fputs(kRunUsage, stdout);
+    return 0;
+  }
+  if (launched_by_mpirun()) {
+#if BRISANCE_MPI
+    return run_as_rank(options);
+#else
+    throw InputError("mpirun", "this brisance was built without MPI (-DBRISANCE_MPI=OFF): mpirun "
+                               "would start independent copies of the same run; rebuild with "
+                               "Open MPI (libopenmpi-dev) found, or run without mpirun");
+#endif
+  }
+  return run_once(options, nullptr);
 }
 
 }  // namespace brisance

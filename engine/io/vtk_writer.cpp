@@ -196,7 +196,7 @@ std::optional<VtkSchedule> VtkSchedule::for_job(const nlohmann::json& output,
 
 void VtkSchedule::on_check(const Model& model, std::uint64_t step, double time_s) {
   // One file however many requested times this check passed (they would be identical).
-  if (next_ >= times_s_.size() || time_s < times_s_[next_] * (1 - 1e-12)) return;
+  if (!due(time_s)) return;
   while (next_ < times_s_.size() && time_s >= times_s_[next_] * (1 - 1e-12)) ++next_;
   series_.write(model, step, time_s);
 }

@@ -86,6 +86,11 @@ class VtkSchedule {
   static std::optional<VtkSchedule> for_job(const nlohmann::json& output,
                                             const std::filesystem::path& dir, const Model& model);
   void on_check(const Model& model, std::uint64_t step, double time_s);
+  /// True when on_check at `time_s` would write a snapshot (a run split over ranks gathers the
+  /// whole model for it only then).
+  bool due(double time_s) const {
+    return next_ < times_s_.size() && time_s >= times_s_[next_] * (1 - 1e-12);
+  }
   void at_end(const Model& model, std::uint64_t step, double time_s);
   /// {"pvd": path, "files": n}
   nlohmann::json to_json() const;
