@@ -339,59 +339,51 @@ ParticleRenumbering build_halo(Comm& comm, const Partition& part, Halo& halo, Mo
   return r;
 }
 
-void refresh_ghost_state(Comm& comm, Halo& halo, ParticleStore& p) {
+namespace {
+/// One per-step round with every neighbour: `T` values per particle, `pack(out, i)` writing
+/// owned particle i's and `unpack(in, i)` reading ghost i's, in the halo's send and receive order.
+template <class T, std::size_t kPer, class Pack, class Unpack>
+void refresh_ghosts(Comm& comm, Halo& halo, Pack pack, Unpack unpack) {
   const std::size_t np = halo.peers.size();
   halo.send_buffer.resize(np);
   halo.recv_buffer.resize(np);
   std::vector<std::span<const std::byte>> send(np);
   std::vector<std::span<std::byte>> recv(np);
-  const double* src[kStateDoubles];
-  double* dst[kStateDoubles];
-  for (std::size_t a = 0; a < kStateDoubles; ++a) {
-    src[a] = state_array(p, a)->data();
-    dst[a] = state_array(p, a)->data();
-  }
   for (std::size_t k = 0; k < np; ++k) {
     const auto& ids = halo.send_local[k];
-    auto& buf = halo.send_buffer[k];
-    buf.resize(ids.size() * kStateDoubles * sizeof(double));
-    auto* out = reinterpret_cast<double*>(buf.data());
-    for (std::size_t e = 0; e < ids.size(); ++e)
-      for (std::size_t a = 0; a < kStateDoubles; ++a) out[e * kStateDoubles + a] = src[a][ids[e]];
-    halo.recv_buffer[k].resize(halo.recv_count[k] * kStateDoubles * sizeof(double));
+    halo.send_buffer[k].resize(ids.size() * kPer * sizeof(T));
+    auto* out = reinterpret_cast<T*>(halo.send_buffer[k].data());
+    for (std::size_t e = 0; e < ids.size(); ++e) pack(out + e * kPer, ids[e]);
+    halo.recv_buffer[k].resize(halo.recv_count[k] * kPer * sizeof(T));
     send[k] = halo.send_buffer[k];
     recv[k] = halo.recv_buffer[k];
   }
   comm.exchange_sized(halo.peers, send, recv);
   for (std::size_t k = 0; k < np; ++k) {
-    const auto* in = reinterpret_cast<const double*>(halo.recv_buffer[k].data());
-    const std::size_t at = halo.recv_begin[k];
+    const auto* in = reinterpret_cast<const T*>(halo.recv_buffer[k].data());
     for (std::size_t e = 0; e < halo.recv_count[k]; ++e)
-      for (std::size_t a = 0; a < kStateDoubles; ++a) dst[a][at + e] = in[e * kStateDoubles + a];
+      unpack(in + e * kPer, halo.recv_begin[k] + e);
   }
+}
+}  // namespace
+
+void refresh_ghost_state(Comm& comm, Halo& halo, ParticleStore& p) {
+  double* a[kStateDoubles];
+  for (std::size_t k = 0; k < kStateDoubles; ++k) a[k] = state_array(p, k)->data();
+  refresh_ghosts<double, kStateDoubles>(
+      comm, halo,
+      [&](double* out, std::size_t i) {
+        for (std::size_t k = 0; k < kStateDoubles; ++k) out[k] = a[k][i];
+      },
+      [&](const double* in, std::size_t i) {
+        for (std::size_t k = 0; k < kStateDoubles; ++k) a[k][i] = in[k];
+      });
 }
 
 void refresh_ghost_tags(Comm& comm, Halo& halo, ParticleStore& p) {
-  const std::size_t np = halo.peers.size();
-  halo.send_buffer.resize(np);
-  halo.recv_buffer.resize(np);
-  std::vector<std::span<const std::byte>> send(np);
-  std::vector<std::span<std::byte>> recv(np);
-  for (std::size_t k = 0; k < np; ++k) {
-    const auto& ids = halo.send_local[k];
-    auto& buf = halo.send_buffer[k];
-    buf.resize(ids.size() * sizeof(std::uint32_t));
-    auto* out = reinterpret_cast<std::uint32_t*>(buf.data());
-    for (std::size_t e = 0; e < ids.size(); ++e) out[e] = p.tag[ids[e]];
-    halo.recv_buffer[k].resize(halo.recv_count[k] * sizeof(std::uint32_t));
-    send[k] = halo.send_buffer[k];
-    recv[k] = halo.recv_buffer[k];
-  }
-  comm.exchange_sized(halo.peers, send, recv);
-  for (std::size_t k = 0; k < np; ++k) {
-    const auto* in = reinterpret_cast<const std::uint32_t*>(halo.recv_buffer[k].data());
-    std::copy(in, in + halo.recv_count[k], p.tag.begin() + halo.recv_begin[k]);
-  }
+  refresh_ghosts<std::uint32_t, 1>(
+      comm, halo, [&](std::uint32_t* out, std::size_t i) { *out = p.tag[i]; },
+      [&](const std::uint32_t* in, std::size_t i) { p.tag[i] = *in; });
 }
 
 }  // namespace brisance::parallel
