@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Runs split over MPI ranks on this machine, paired against one process with the same cores:
-#   - intact 10^6 FCC lattice (d = 0.1 mm, 8.9 mm cube, no load): 2 ranks x 1 thread against
+#   - intact 10^6 FCC lattice (d = 0.1 mm, 8.9 mm cube, a slow expansion of 100/s that stays far
+#     below the fracture strain; with no motion at all the energy yardstick is round-off and the
+#     balance check trips): 2 ranks x 1 thread against
 #     1 rank x 2 threads, alternating, REPEATS pairs; the stepping rate (scene build excluded);
 #   - the quickstart (fracturing) on 1 x 2, 2 x 1 and 3 x 1;
 # every result.json kept (timing, decomposition: ghosts, halo bytes and messages per step, time
@@ -25,7 +27,7 @@ lattice_job="$out/intact_lattice_1e6.json"
 cat > "$lattice_job" <<'EOF'
 { "name": "intact_lattice_1e6", "seed": 1,
   "scene": { "kind": "box", "size_mm": [8.9, 8.9, 8.9], "particle_diameter_mm": 0.1, "packing": "fcc" },
-  "load": { "kind": "none" },
+  "load": { "kind": "expansion", "strain_rate_per_s": 100 },
   "run": { "t_end_us": 1.1, "dt_safety": 0.5 },
   "analysis": { "fit": "none" } }
 EOF

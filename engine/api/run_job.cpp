@@ -177,6 +177,7 @@ json run_job(const json& job_in, const RunControl& control) {
     settings.neighbor_skin_m = run["neighbor_skin_fraction"].get<double>() * summary.d_min_m;
     settings.compact_every_steps = run["compact_every_steps"].get<int>();
     std::vector<std::unique_ptr<Load>> loads = job_loads(job, model);
+    if (split) settings.contact_d_min_m = min_diameter_m(model.particles);
     // Over several ranks each keeps its part of the scene (and of the loads) from here on.
     std::unique_ptr<RankPart> part =
         split ? split->split(model, loads, settings.neighbor_skin_m, settings.dt_s) : nullptr;

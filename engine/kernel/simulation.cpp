@@ -8,20 +8,25 @@
 
 namespace brisance {
 
-namespace {
-double min_diameter(const ParticleStore& p) {
+double min_diameter_m(const ParticleStore& p) {
   double r = 0;
-  for (double x : p.radius) r = (r == 0 || x < r) ? x : r;
+  for (double x : p.radius)
+    if (x > 0 && (r == 0 || x < r)) r = x;  // zero radii: padding of a rank's local store
   return 2 * r;
+}
+
+namespace {
+double contact_d_min(const Model& m, const SimulationSettings& s) {
+  return s.contact_d_min_m > 0 ? s.contact_d_min_m : min_diameter_m(m.particles);
 }
 }  // namespace
 
 Simulation::Simulation(Model& model, const SimulationSettings& settings)
     : model_(model),
       settings_(settings),
-      contacts_(ContactParameters::from(model.material, min_diameter(model.particles)),
+      contacts_(ContactParameters::from(model.material, contact_d_min(model, settings)),
                 settings.neighbor_skin_m > 0 ? settings.neighbor_skin_m
-                                             : 0.2 * min_diameter(model.particles)) {
+                                             : 0.2 * contact_d_min(model, settings)) {
   if (!(settings_.dt_s > 0)) throw RunError("Simulation: time step must be positive");
   adj_.build(model_.particles.size(), model_.beams);
   if (model_.material.bond_damping_per_s > 0) bond_damping_.resize(model_.particles.size());

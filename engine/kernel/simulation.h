@@ -28,8 +28,14 @@ struct SimulationSettings {
   bool fracture = true;
   bool contacts = true;
   double neighbor_skin_m = 0;    ///< Verlet skin (0: 0.2 d_min)
+  /// d_min of the contact stiffness k_n = factor · E · d_min (0: the model's smallest diameter).
+  /// A rank's part of a split scene passes the whole scene's, so every rank uses the same k_n.
+  double contact_d_min_m = 0;
   int compact_every_steps = 1000;
 };
+
+/// Smallest positive particle diameter, m (0 for a store without particles).
+double min_diameter_m(const ParticleStore& p);
 
 class Simulation {
  public:

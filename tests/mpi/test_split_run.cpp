@@ -53,6 +53,7 @@ std::vector<std::pair<std::uint32_t, std::uint32_t>> intact_pairs(const BeamStor
 void compare_runs(test::JobSetup one, int steps, int every, double margin_scale = 1.0) {
   Comm comm;
   test::JobSetup split_setup = one;  // the same scene, built once
+  split_setup.settings.contact_d_min_m = min_diameter_m(one.model.particles);
   std::vector<std::unique_ptr<Load>> loads_one = job_loads(one.job, one.model);
   std::vector<std::unique_ptr<Load>> loads_split = job_loads(split_setup.job, split_setup.model);
 
