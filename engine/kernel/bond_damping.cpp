@@ -54,7 +54,7 @@ void apply_bond_damping(const Model& m, const Adjacency& adj, const std::vector<
       sub(&y[6 * b.j[k]], -l.force_i, l.torque_j);
     }
   };
-  owner_pass<double>(adj, np, own, incoming);
+  owner_pass<double>(adj, 0, np, own, incoming);
 }
 
 }  // namespace brisance
