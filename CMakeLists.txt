@@ -27,6 +27,8 @@ find_package(OpenMP REQUIRED)
 find_package(SQLite3 REQUIRED)
 find_package(Threads REQUIRED)
 find_package(Boost 1.74 REQUIRED)
+find_package(ZLIB REQUIRED)
+find_package(spdlog REQUIRED)
 find_package(PkgConfig REQUIRED)
 # Debian's cpp-httplib is a compiled library without a CMake config; pkg-config carries its
 # compile definitions (OpenSSL/zlib/brotli support), which must match the library's build.

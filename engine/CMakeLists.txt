@@ -11,13 +11,20 @@ endfunction()
 brisance_area(common DEPS Eigen3::Eigen nlohmann_json::nlohmann_json)
 target_compile_definitions(brisance_common PUBLIC
   BRISANCE_VERSION="${PROJECT_VERSION}" BRISANCE_GIT_COMMIT="${BRISANCE_GIT_COMMIT}")
+# The build a run log records: compiler, build type and the flags every file gets.
+string(TOUPPER "${CMAKE_BUILD_TYPE}" build_type_upper)
+get_directory_property(brisance_compile_options DIRECTORY ${PROJECT_SOURCE_DIR} COMPILE_OPTIONS)
+string(JOIN " " brisance_cxx_flags ${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${build_type_upper}}
+       ${brisance_compile_options} ${OpenMP_CXX_FLAGS})
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/common/version.cpp PROPERTIES
+  COMPILE_DEFINITIONS "BRISANCE_COMPILER=\"${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}\";BRISANCE_BUILD_TYPE=\"${CMAKE_BUILD_TYPE}\";BRISANCE_CXX_FLAGS=\"${brisance_cxx_flags}\"")
 brisance_area(analysis DEPS brisance_common Eigen3::Eigen Boost::headers)
 brisance_area(model DEPS brisance_common)
 brisance_area(scene DEPS brisance_model)
 brisance_area(kernel DEPS brisance_model OpenMP::OpenMP_CXX)
 brisance_area(loads DEPS brisance_kernel)
 target_include_directories(brisance_common PUBLIC ${VALIJSON_INCLUDE_DIR})
-brisance_area(io DEPS brisance_common brisance_analysis brisance_model)
+brisance_area(io DEPS brisance_common brisance_analysis brisance_model brisance_kernel ZLIB::ZLIB)
 # io: embedded schemas — compiled into brisance_io so the binary validates from any directory.
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
   ${PROJECT_SOURCE_DIR}/schemas/job.schema.json ${PROJECT_SOURCE_DIR}/schemas/result.schema.json)
@@ -42,7 +49,7 @@ target_link_libraries(brisance_engine INTERFACE brisance_api brisance_verify)
 
 file(GLOB app_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/apps/*.cpp)
 add_executable(brisance ${app_srcs})
-target_link_libraries(brisance PRIVATE brisance_engine brisance_server)
+target_link_libraries(brisance PRIVATE brisance_engine brisance_server spdlog::spdlog)
 if(BRISANCE_MPI)
   target_link_libraries(brisance PRIVATE brisance_parallel)
   target_compile_definitions(brisance PRIVATE BRISANCE_MPI=1)

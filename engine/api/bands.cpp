@@ -70,6 +70,21 @@ void BandAccumulator::add(const std::vector<double>& distance0_m, const std::vec
   }
 }
 
+nlohmann::json BandAccumulator::sums() const {
+  return {{"mass_kg", mass_kg_}, {"single_kg", single_kg_}, {"small_kg", small_kg_},
+          {"particles", particles_}};
+}
+
+void BandAccumulator::restore_sums(const nlohmann::json& j) {
+  const std::size_t n = mass_kg_.size();
+  mass_kg_ = j.at("mass_kg").get<std::vector<double>>();
+  single_kg_ = j.at("single_kg").get<std::vector<double>>();
+  small_kg_ = j.at("small_kg").get<std::vector<double>>();
+  particles_ = j.at("particles").get<std::vector<std::uint64_t>>();
+  if (mass_kg_.size() != n || single_kg_.size() != n || small_kg_.size() != n || particles_.size() != n)
+    throw InputError("checkpoint", "the band sums in the checkpoint have another band count");
+}
+
 nlohmann::json BandAccumulator::to_json() const {
   using json = nlohmann::json;
   auto ratio = [](double a, double b) -> json { return b > 0 ? json(a / b) : json(nullptr); };

@@ -51,6 +51,10 @@ class BandAccumulator {
   /// Fractions are of the band's own mass; the share is of all single-particle mass. A ratio
   /// whose denominator is zero is null.
   nlohmann::json to_json() const;
+  /// The sums so far, exactly (for a checkpoint between replicas), and back into an
+  /// accumulator made for the same job.
+  nlohmann::json sums() const;
+  void restore_sums(const nlohmann::json& sums);
 
  private:
   std::vector<double> radii_mm_;  // inner, edges…, outer

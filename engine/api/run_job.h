@@ -2,12 +2,14 @@
 // The one entry point that runs a job, shared by `brisance run` and the job service.
 #include <atomic>
 #include <cstdint>
+#include <filesystem>
 #include <functional>
 #include <string>
 
 #include <nlohmann/json.hpp>
 
 #include "engine/common/error.h"
+#include "engine/io/checkpoint.h"
 #include "engine/model/model.h"
 
 namespace brisance {
@@ -27,17 +29,28 @@ struct Progress {
   int replica = 0;                ///< 0-based replica being run
 };
 
+enum class EventLevel { info, warning };
+
 struct RunControl {
   int threads = 0;                         ///< 0: OpenMP default
   double progress_interval_s = 1.0;        ///< wall seconds between on_progress calls
   std::function<void(const Progress&)> on_progress;  ///< called from the running thread
   const std::atomic<bool>* cancel = nullptr;         ///< checked every progress check
-  /// Directory for the job's VTK snapshots (output.vtk_times_us, output.vtk_final): DIR/vtk/
-  /// step_<n>.vtp and DIR/snapshots.pvd. Empty: no snapshots are written (the job service).
+  /// The run's folder (engine/api/run_files.h): history.csv, progress.json, checkpoint.bin
+  /// (run.checkpoint_every_us, run.checkpoint_every_wall_s, and on `interrupt`), the VTK
+  /// snapshots (output.vtk_*: DIR/vtk/step_<n>.vtp, DIR/snapshots.pvd). Empty: no files are
+  /// written (the history is still in the result).
   std::string output_dir;
   /// Set when the run is shared by several MPI ranks (engine/apps passes engine/parallel's);
   /// then rank 0 alone returns the result (the others an empty object) and reports progress.
   RankSplit* ranks = nullptr;
+  /// False: no VTK snapshots even when the job's output asks for them (the job service).
+  bool snapshots = true;
+  /// Set from a signal handler (SIGTERM, SIGINT): after the current step a checkpoint is
+  /// written to output_dir and the run stops (RunInterrupted). Checked every step.
+  const std::atomic<bool>* interrupt = nullptr;
+  /// Log lines worth keeping (checkpoint written, snapshot written, resumed from, warnings).
+  std::function<void(EventLevel, const std::string&)> on_event;
 };
 
 /// The run failed (instability, NaN, energy blow-up, cancellation); `result` holds what was
@@ -58,6 +71,18 @@ class RunCancelled : public RunFailure {
   using RunFailure::RunFailure;
 };
 
+/// Stopped through RunControl::interrupt; `checkpoint_written` says whether `brisance resume`
+/// can continue it (false without an output folder or when writing the checkpoint failed).
+class RunInterrupted : public RunFailure {
+ public:
+  RunInterrupted(const std::string& reason, nlohmann::json result, bool checkpoint_written)
+      : RunFailure(reason, std::move(result)), checkpoint_written_(checkpoint_written) {}
+  bool checkpoint_written() const { return checkpoint_written_; }
+
+ private:
+  bool checkpoint_written_;
+};
+
 /// The validated job's "material" object (GPa, 1/µs) as the engine's SI Material.
 Material material_from_job(const nlohmann::json& material);
 
@@ -65,5 +90,17 @@ Material material_from_job(const nlohmann::json& material);
 /// returns the result document (schemas/result.schema.json). Throws InputError for a bad job
 /// (nothing is run), RunFailure when the run itself fails.
 nlohmann::json run_job(const nlohmann::json& job, const RunControl& control = {});
+
+/// Continues the run whose checkpoint is `dir`/checkpoint.bin (the job is inside it; the
+/// results go to `dir`, whatever control.output_dir says) to the result the run would have
+/// given without the stop: same state_hash, energies and history. InputError when there is no
+/// usable checkpoint (missing, damaged, another format, or the scene rebuilt from the job
+/// differs from the one checkpointed); RunFailure as run_job.
+nlohmann::json resume_job(const std::filesystem::path& dir, RunControl control = {});
+/// The same with the checkpoint already read (read_run_checkpoint), e.g. to look at its job first.
+nlohmann::json resume_job(CheckpointContents checkpoint, const std::filesystem::path& dir,
+                          RunControl control = {});
+/// Reads `dir`/checkpoint.bin; InputError naming the file when it is missing or unusable.
+CheckpointContents read_run_checkpoint(const std::filesystem::path& dir);
 
 }  // namespace brisance

@@ -3,7 +3,7 @@
 #include <cstdint>
 #include <cstring>
 
-#include "engine/model/particle_store.h"
+#include "engine/model/model.h"
 
 namespace brisance {
 
@@ -18,6 +18,27 @@ inline std::uint64_t state_hash(const ParticleStore& p) {
   };
   for (const auto* a : {&p.px, &p.py, &p.pz, &p.vx, &p.vy, &p.vz, &p.qw, &p.qx, &p.qy, &p.qz})
     mix(*a);
+  return h;
+}
+
+/// Fingerprint of a scene as built (every particle and beam array except the motion): a
+/// resumed run rebuilds the scene from the job and checks it against the checkpoint's.
+inline std::uint64_t scene_fingerprint(const Model& m) {
+  std::uint64_t h = 1469598103934665603ull;
+  auto mix = [&](const auto& a) {
+    const auto* bytes = reinterpret_cast<const unsigned char*>(a.data());
+    for (std::size_t k = 0; k < a.size() * sizeof(a[0]); ++k) h = (h ^ bytes[k]) * 1099511628211ull;
+  };
+  const ParticleStore& p = m.particles;
+  for (const auto* a : {&p.px, &p.py, &p.pz, &p.radius, &p.inv_mass, &p.inv_inertia}) mix(*a);
+  mix(p.tag);
+  mix(p.region);
+  const BeamStore& b = m.beams;
+  mix(b.i);
+  mix(b.j);
+  for (const auto* a : {&b.rest_length, &b.ax, &b.ay, &b.az}) mix(*a);
+  mix(b.stiffness_factor);
+  mix(b.intact);
   return h;
 }
 

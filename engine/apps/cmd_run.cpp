@@ -1,23 +1,22 @@
-// `brisance run`: read, override and validate a job, run it with a progress line, write the
-// result atomically and print a summary.
+// `brisance run`: read, override and validate a job, refuse a folder that holds an unfinished
+// run (or continue it with --resume), then run it in a session (engine/apps/run_session.h).
 #include "engine/apps/cmd_run.h"
 
 #include <unistd.h>
 
-#include <atomic>
-#include <cmath>
-#include <csignal>
-#include <cstdlib>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <iterator>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "engine/api/run_files.h"
 #include "engine/api/run_job.h"
 #include "engine/api/rank_split.h"
 #include "engine/apps/cli_args.h"
+#include "engine/apps/run_session.h"
 #include "engine/common/error.h"
 #include "engine/io/job_schema.h"
 #include "engine/io/json_file.h"
@@ -35,27 +34,38 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 constexpr const char* kRunUsage =
-    "usage: brisance run JOB.json [--out DIR] [--threads N] [--set key.path=value ...] [--quiet]\n"
+    "usage: brisance run JOB.json [--out DIR] [--threads N] [--set key.path=value ...]\n"
+    "                    [--resume | --fresh] [--quiet]\n"
     "\n"
     "Runs one simulation described by JOB.json (schemas/job.schema.json; \"-\" reads stdin).\n"
     "\n"
-    "  --out DIR           where result.json is written (default: runs/<job name>), and\n"
-    "                      VTK snapshots (job output.vtk_*): DIR/vtk/, DIR/snapshots.pvd\n"
-    "  --threads N         OpenMP threads (default: OpenMP's choice)\n"
+    "  --out DIR           the run's folder (default: runs/<job name>): result.json, log.txt,\n"
+    "                      history.csv, progress.json, checkpoint.bin while unfinished, VTK\n"
+    "                      snapshots (job output.vtk_*) in DIR/vtk/ with DIR/snapshots.pvd\n"
+    "  --threads N         OpenMP threads (default: OpenMP's choice); results do not depend on it\n"
     "  --set PATH=VALUE    override one job field by its dotted path, repeatable, e.g.\n"
     "                      --set scene.particle_diameter_mm=0.05 --set scene.size_mm.0=2\n"
     "                      (VALUE is JSON when it parses, else a string)\n"
-    "  --quiet, -q         no progress line\n"
+    "  --resume            if DIR holds a checkpoint of this job, continue it (as `brisance\n"
+    "                      resume DIR`); if DIR holds this job's finished result, only print it;\n"
+    "                      else start the run. For batch scripts that may run more than once.\n"
+    "  --fresh             start over even if DIR holds the checkpoint of an unfinished run\n"
+    "  --no-snapshots      no VTK snapshots, whatever the job's output asks (a job service)\n"
+    "  --quiet, -q         no progress line (warnings and errors still go to stderr)\n"
     "  --help, -h          this text\n"
     "\n"
-    "Progress goes to stderr, a summary to stdout. Exit 0 ok, 2 bad job or option (nothing is\n"
-    "written), 3 the run failed (the partial result is written, with status \"failed\").\n"
-    "Ctrl-C stops the run cleanly; a second Ctrl-C kills it.\n"
+    "Progress goes to stderr and DIR/log.txt, a summary to stdout. A new run removes the files an\n"
+    "earlier run left in DIR. Exit 0 ok, 2 bad job or option (nothing is written), 3 the run\n"
+    "failed (the partial result is written, with status \"failed\"), 4 stopped by SIGTERM or\n"
+    "Ctrl-C after writing DIR/checkpoint.bin (status \"interrupted\"; `brisance resume DIR`\n"
+    "continues it to the same result). A second Ctrl-C kills the run at once. SIGUSR1 cancels\n"
+    "the run without a checkpoint (status \"cancelled\", exit 3).\n"
     "\n"
     "Over several processes: mpirun -np R brisance run JOB.json [--threads T] splits the scene\n"
     "into R subdomains (T OpenMP threads each); the result has the same state_hash as on one\n"
-    "process. Rank 0 writes the result and the progress; a failure on any rank stops all with\n"
-    "its reason (docs/mpi.md).\n";
+    "process. Rank 0 writes the result, the log and the progress; a failure on any rank stops all\n"
+    "with its reason (docs/mpi.md). Checkpoints need one process: SIGTERM then stops the run\n"
+    "without one.\n";
 
 struct RunOptions {
   std::string job_path;
@@ -64,10 +74,17 @@ struct RunOptions {
   std::vector<std::string> sets;
   bool quiet = false;
   bool help = false;
+  bool resume = false;
+  bool fresh = false;
+  bool snapshots = true;
+  int argc = 0;  ///< the command line, for the run log
+  char** argv = nullptr;
 };
 
 RunOptions parse_options(int argc, char** argv) {
   RunOptions o;
+  o.argc = argc;
+  o.argv = argv;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     std::string value;
@@ -75,6 +92,12 @@ RunOptions parse_options(int argc, char** argv) {
       o.help = true;
     } else if (arg == "--quiet" || arg == "-q") {
       o.quiet = true;
+    } else if (arg == "--resume") {
+      o.resume = true;
+    } else if (arg == "--fresh") {
+      o.fresh = true;
+    } else if (arg == "--no-snapshots") {
+      o.snapshots = false;
     } else if (cli::option_value(argc, argv, i, "--out", value)) {
       if (value.empty()) throw InputError("--out", "needs a directory name");
       o.out_dir = value;
@@ -91,6 +114,7 @@ RunOptions parse_options(int argc, char** argv) {
     }
   }
   if (!o.help && o.job_path.empty()) throw InputError("JOB.json", "missing; usage: brisance run JOB.json [options]");
+  if (o.resume && o.fresh) throw InputError("--fresh", "contradicts --resume; pass one of them");
   return o;
 }
 
@@ -116,110 +140,19 @@ void check_out_dir(const fs::path& dir) {
     throw InputError("--out", "cannot create " + dir.string() + ": " + probe.string() + " is not writable");
 }
 
-std::atomic<bool> g_cancel{false};
-
-extern "C" void on_sigint(int) {
-  g_cancel.store(true);
-  // A second Ctrl-C is not caught: it kills the process.
-  std::signal(SIGINT, SIG_DFL);
-}
-
-/// Restores the previous SIGINT disposition when the run ends.
-class SigintGuard {
- public:
-  SigintGuard() : previous_(std::signal(SIGINT, on_sigint)) {}
-  ~SigintGuard() { std::signal(SIGINT, previous_); }
-  SigintGuard(const SigintGuard&) = delete;
-  SigintGuard& operator=(const SigintGuard&) = delete;
-
- private:
-  void (*previous_)(int);
-};
-
-std::string duration_text(double s) {
-  char buf[32];
-  if (!std::isfinite(s) || s < 0) return "?";
-  if (s < 90)
-    std::snprintf(buf, sizeof buf, "%.0f s", s);
-  else if (s < 5400)
-    std::snprintf(buf, sizeof buf, "%.0f min", s / 60);
-  else
-    std::snprintf(buf, sizeof buf, "%.1f h", s / 3600);
-  return buf;
-}
-
-/// One progress line on stderr: rewritten in place on a terminal, one line per update otherwise
-/// (so logs stay readable).
-class ProgressLine {
- public:
-  ProgressLine(int replicas) : tty_(::isatty(STDERR_FILENO) == 1), replicas_(replicas) {}
-
-  void update(const Progress& p) {
-    char line[256];
-    std::string replica;
-    if (replicas_ > 1) replica = " replica " + std::to_string(p.replica + 1) + "/" + std::to_string(replicas_);
-    std::snprintf(line, sizeof line, "[%5.1f%%]%s t = %.3g / %.3g µs | %.3g particle-steps/s | %llu broken beams | ETA %s",
-                  100.0 * p.fraction, replica.c_str(), p.simulated_us, p.t_end_us, p.particle_steps_per_s,
-                  static_cast<unsigned long long>(p.broken_beams), duration_text(p.eta_s).c_str());
-    if (tty_) {
-      std::fprintf(stderr, "\r%s\033[K", line);
-      drawn_ = true;
-    } else {
-      std::fprintf(stderr, "%s\n", line);
-    }
-    std::fflush(stderr);
+/// `run --resume` on a folder whose run already finished: the result it holds, if it is this
+/// job's and succeeded.
+std::optional<json> finished_result(const fs::path& dir, const std::string& hash) {
+  std::error_code ec;
+  if (!fs::is_regular_file(dir / run_files::kResult, ec)) return std::nullopt;
+  try {
+    json r = read_json_file(dir / run_files::kResult);
+    if (r.value("status", "") == "succeeded" && r.contains("provenance") &&
+        r["provenance"].value("job_hash", "") == hash)
+      return r;
+  } catch (const InputError&) {
   }
-
-  /// Ends an in-place line so later output starts on a fresh line.
-  void finish() {
-    if (drawn_) std::fputc('\n', stderr);
-    drawn_ = false;
-  }
-
- private:
-  bool tty_;
-  int replicas_;
-  bool drawn_ = false;
-};
-
-const json* at(const json& doc, const char* pointer) {
-  const json::json_pointer p(pointer);
-  if (!doc.contains(p)) return nullptr;
-  const json& v = doc.at(p);
-  return v.is_null() ? nullptr : &v;
-}
-
-std::string number_text(const json& doc, const char* pointer, const char* format = "%.4g") {
-  const json* v = at(doc, pointer);
-  if (!v || !v->is_number()) return "n/a";
-  char buf[64];
-  if (v->is_number_integer())
-    std::snprintf(buf, sizeof buf, "%lld", static_cast<long long>(v->get<std::int64_t>()));
-  else
-    std::snprintf(buf, sizeof buf, format, v->get<double>());
-  return buf;
-}
-
-void print_summary(const json& result, const fs::path& written) {
-  std::printf("result     %s\n", written.c_str());
-  std::printf("status     %s\n", result.value("status", std::string("?")).c_str());
-  std::printf("particles  %s   beams %s   (%s beams/particle)\n", number_text(result, "/scene/particles").c_str(),
-              number_text(result, "/scene/beams").c_str(), number_text(result, "/scene/beams_per_particle", "%.3g").c_str());
-  std::printf("steps      %s   dt %s s\n", number_text(result, "/timing/steps").c_str(),
-              number_text(result, "/dt_s", "%.3g").c_str());
-  std::printf("fragments  %s   largest %s of the mass\n", number_text(result, "/fragments/count").c_str(),
-              number_text(result, "/fragments/largest_mass_fraction", "%.3g").c_str());
-  if (const json* fit = at(result, "/fit"); fit && fit->is_object()) {
-    if (fit->contains("alpha") && (*fit)["alpha"].is_number())
-      std::printf("fit        %s: alpha = %s +- %s\n", fit->value("selected", std::string("?")).c_str(),
-                  number_text(*fit, "/alpha").c_str(), number_text(*fit, "/alpha_err", "%.2g").c_str());
-    else
-      std::printf("fit        %s: %s\n", fit->value("status", std::string("not done")).c_str(),
-                  fit->value("reason", std::string("")).c_str());
-  }
-  std::printf("energy     balance error %s\n", number_text(result, "/energy/balance_error", "%.3g").c_str());
-  std::printf("wall time  %s s   (%s particle-steps/s)\n", number_text(result, "/timing/wall_s", "%.3g").c_str(),
-              number_text(result, "/timing/particle_steps_per_s", "%.3g").c_str());
+  return std::nullopt;
 }
 
 /// True when mpirun (Open MPI, or another PMI launcher) started this process.
@@ -242,46 +175,44 @@ int run_once(const RunOptions& options, RankSplit* split) {
                                ? fs::path("runs") / sanitize_name(validated["name"].get<std::string>())
                                : fs::path(options.out_dir);
   if (root) check_out_dir(out_dir);
+  SessionOptions session;
+  session.split = split;
+  session.out_dir = out_dir;
+  session.threads = options.threads;
+  session.quiet = options.quiet;
+  session.snapshots = options.snapshots;
+  session.command = "run";
+  session.job = validated;
 
-  ProgressLine progress(validated.value("replicas", 1));
-  RunControl control;
-  control.threads = options.threads;
-  control.progress_interval_s = validated["run"]["progress_interval_s"].get<double>();
-  control.cancel = &g_cancel;
-  control.ranks = split;
-  if (root) control.output_dir = out_dir.string();  // VTK snapshots, when the job asks for them
-  if (!options.quiet && root)
-    control.on_progress = [&progress](const Progress& p) { progress.update(p); };
-
-  g_cancel.store(false);
-  SigintGuard sigint;
-  json result;
-  try {
-    result = run_job(validated, control);
-  } catch (const RunFailure& failure) {
-    progress.finish();
-    if (!root) return 3;  // every rank ends the same way; rank 0 writes and tells
-    json partial = failure.result();
-    if (!partial.is_object()) partial = json::object();
-    if (!partial.contains("status")) partial["status"] = "failed";
-    if (!partial.contains("error") || partial["error"].is_null()) partial["error"] = failure.what();
-    if (!partial.contains("job")) partial["job"] = validated;
-    const fs::path written = write_result(out_dir, partial);
-    std::fprintf(stderr, "run %s: %s\npartial result: %s\n", g_cancel.load() ? "cancelled" : "failed",
-                 failure.what(), written.c_str());
-    return 3;
+  std::error_code ec;
+  const bool has_checkpoint = fs::exists(out_dir / run_files::kCheckpoint, ec);
+  if (split && split->ranks() > 1 && options.resume)
+    throw InputError("--resume", "checkpoints need a run on one process; run `brisance resume` without mpirun");
+  if (has_checkpoint && options.resume) {
+    CheckpointContents checkpoint = read_run_checkpoint(out_dir);
+    const std::string mine = job_hash(validated), theirs = checkpoint.run.value("job_hash", "");
+    if (mine != theirs)
+      throw InputError("--resume", (out_dir / run_files::kCheckpoint).string() +
+                                       " is the checkpoint of another job (job_hash " + theirs + ", this job " +
+                                       mine + "); pass --fresh to start this job over in " + out_dir.string());
+    session.command = "run --resume (continuing from the checkpoint)";
+    session.append_log = true;
+    return run_session(options.argc, options.argv, session, [&](const RunControl& control) {
+      return resume_job(std::move(checkpoint), out_dir, control);
+    });
   }
-  progress.finish();
-  if (!root) return 0;
-
-  const fs::path written = write_result(out_dir, result);
-  if (!options.quiet) {
-    // A result that breaks its own schema is a bug worth seeing, not a reason to lose the run.
-    for (const auto& problem : validate_result(result))
-      std::fprintf(stderr, "warning: result.json does not match the result schema: %s\n", problem.c_str());
-  }
-  print_summary(result, written);
-  return 0;
+  if (has_checkpoint && !options.fresh)
+    throw InputError("--out", out_dir.string() + " holds the checkpoint of an unfinished run; continue it with "
+                              "`brisance resume " + out_dir.string() +
+                              "` (or `run --resume`), or pass --fresh to start over");
+  if (options.resume && root)
+    if (const auto done = finished_result(out_dir, job_hash(validated))) {
+      std::printf("already finished; nothing to run\n");
+      std::fputs(summary_text(*done, out_dir / run_files::kResult).c_str(), stdout);
+      return 0;
+    }
+  return run_session(options.argc, options.argv, session,
+                     [&](const RunControl& control) { return run_job(validated, control); });
 }
 
 #if BRISANCE_MPI

@@ -6,6 +6,7 @@
 #include <string_view>
 
 #include "engine/apps/cli_args.h"
+#include "engine/apps/cmd_resume.h"
 #include "engine/apps/cmd_run.h"
 #include "engine/apps/cmd_verify.h"
 #include "engine/common/error.h"
@@ -24,7 +25,9 @@ constexpr const char* kUsage =
     "\n"
     "commands:\n"
     "  run JOB.json [--out DIR] [--threads N] [--set key.path=value ...] [--quiet]\n"
-    "                       run one simulation; writes DIR/result.json\n"
+    "                       run one simulation; writes DIR/result.json, log.txt, history.csv\n"
+    "  resume DIR [--threads N] [--quiet]\n"
+    "                       continue a stopped run from DIR/checkpoint.bin\n"
     "  fit FILE.csv --kind sieve|fragments [--fine LO:HI --inter LO:HI] [--x-min MM] [--json]\n"
     "                       fit a fragment size distribution\n"
     "  verify [--json] [--slow] [--only NAME]\n"
@@ -35,7 +38,8 @@ constexpr const char* kUsage =
     "  brisance <command> --help    options of one command\n"
     "  brisance --version           version and git commit\n"
     "\n"
-    "exit codes: 0 ok, 2 bad input (the message names the field), 3 the run failed\n";
+    "exit codes: 0 ok, 2 bad input (the message names the field), 3 the run failed,\n"
+    "            4 the run was stopped (SIGTERM, Ctrl-C) after writing a checkpoint\n";
 
 int dispatch(int argc, char** argv) {
   if (argc < 2) {
@@ -53,6 +57,7 @@ int dispatch(int argc, char** argv) {
   }
   // Sub-commands see argv[0] = their own name.
   if (command == "run") return cmd_run(argc - 1, argv + 1);
+  if (command == "resume") return cmd_resume(argc - 1, argv + 1);
   if (command == "fit") return cmd_fit(argc - 1, argv + 1);
   if (command == "verify") return cmd_verify(argc - 1, argv + 1);
   if (command == "serve") return cmd_serve(argc - 1, argv + 1);

@@ -1,8 +1,5 @@
 #include "engine/io/json_file.h"
 
-#include <fcntl.h>
-#include <unistd.h>
-
 #include <cerrno>
 #include <cstring>
 #include <fstream>
@@ -10,6 +7,7 @@
 #include <string>
 
 #include "engine/common/error.h"
+#include "engine/io/atomic_file.h"
 
 namespace brisance {
 namespace {
@@ -36,26 +34,6 @@ std::string parse_reason(const std::string& what) {
 }
 
 std::string system_error_text(int err) { return std::strerror(err); }
-
-/// RAII file descriptor.
-class Fd {
- public:
-  explicit Fd(int fd) : fd_(fd) {}
-  ~Fd() {
-    if (fd_ >= 0) ::close(fd_);
-  }
-  Fd(const Fd&) = delete;
-  Fd& operator=(const Fd&) = delete;
-  int get() const { return fd_; }
-  int release() {
-    int fd = fd_;
-    fd_ = -1;
-    return fd;
-  }
-
- private:
-  int fd_;
-};
 
 }  // namespace
 
@@ -85,47 +63,9 @@ nlohmann::json read_json_file(const std::filesystem::path& path) {
 }
 
 void write_file_atomic(const std::filesystem::path& path, std::string_view content) {
-  const std::string where = path.string();
-  std::filesystem::path dir = path.parent_path();
-  if (dir.empty()) dir = ".";
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  if (ec) throw InputError(where, "cannot create directory " + dir.string() + ": " + ec.message());
-
-  // Same directory, so rename() is atomic; the pid keeps concurrent writers apart.
-  std::string tmp_name = ".";
-  tmp_name += path.filename().string();
-  tmp_name += ".tmp.";
-  tmp_name += std::to_string(::getpid());
-  const std::filesystem::path tmp = dir / tmp_name;
-  Fd fd(::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644));
-  if (fd.get() < 0) throw InputError(where, "cannot create " + tmp.string() + ": " + system_error_text(errno));
-  const char* data = content.data();
-  std::size_t left = content.size();
-  while (left > 0) {
-    ssize_t n = ::write(fd.get(), data, left);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      const int err = errno;
-      ::unlink(tmp.c_str());
-      throw InputError(where, "cannot write " + tmp.string() + ": " + system_error_text(err));
-    }
-    data += n;
-    left -= static_cast<std::size_t>(n);
-  }
-  if (::fsync(fd.get()) != 0 || ::close(fd.release()) != 0) {
-    const int err = errno;
-    ::unlink(tmp.c_str());
-    throw InputError(where, "cannot flush " + tmp.string() + ": " + system_error_text(err));
-  }
-  if (::rename(tmp.c_str(), path.c_str()) != 0) {
-    const int err = errno;
-    ::unlink(tmp.c_str());
-    throw InputError(where, "cannot rename " + tmp.string() + " to " + where + ": " + system_error_text(err));
-  }
-  // Make the rename itself durable.
-  Fd dfd(::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC));
-  if (dfd.get() >= 0) ::fsync(dfd.get());
+  AtomicFile f(path);
+  f.write(content);
+  f.commit();
 }
 
 void write_json_file_atomic(const std::filesystem::path& path, const nlohmann::json& value, int indent) {

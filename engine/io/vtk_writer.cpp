@@ -1,14 +1,16 @@
 #include "engine/io/vtk_writer.h"
 
 #include <algorithm>
-#include <cstdio>
-#include <cstring>
+#include <cmath>
 #include <sstream>
 
 #include "engine/analysis/fit_api.h"
 #include "engine/io/json_file.h"
+#include "engine/kernel/step_schedule.h"
 
 namespace brisance {
+
+namespace fs = std::filesystem;
 
 namespace {
 
@@ -17,63 +19,19 @@ std::uint64_t key(std::uint32_t a, std::uint32_t b) {
   return (std::uint64_t{a} << 32) | b;
 }
 
-void base64(const std::vector<unsigned char>& in, std::string& out) {
-  static const char* t = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-  std::size_t k = 0;
-  for (; k + 2 < in.size(); k += 3) {
-    const unsigned v = (in[k] << 16) | (in[k + 1] << 8) | in[k + 2];
-    out += t[(v >> 18) & 63];
-    out += t[(v >> 12) & 63];
-    out += t[(v >> 6) & 63];
-    out += t[v & 63];
+/// Tuple-major copy of three structure-of-arrays components.
+std::vector<double> interleave(const std::vector<double>& x, const std::vector<double>& y,
+                               const std::vector<double>& z) {
+  std::vector<double> v(3 * x.size());
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    v[3 * i] = x[i];
+    v[3 * i + 1] = y[i];
+    v[3 * i + 2] = z[i];
   }
-  if (k < in.size()) {
-    const unsigned v = (in[k] << 16) | (k + 1 < in.size() ? in[k + 1] << 8 : 0);
-    out += t[(v >> 18) & 63];
-    out += t[(v >> 12) & 63];
-    out += k + 1 < in.size() ? t[(v >> 6) & 63] : '=';
-    out += '=';
-  }
+  return v;
 }
 
-/// One <DataArray> of `count` tuples; value(k) gives the k-th scalar (tuple-major).
-template <class T, class Value>
-void data_array(std::string& out, const char* type, const char* name, int components,
-                std::size_t scalars, Value value, VtkEncoding enc) {
-  out += "<DataArray type=\"";
-  out += type;
-  out += "\"";
-  if (name) {
-    out += " Name=\"";
-    out += name;
-    out += "\"";
-  }
-  if (components > 1) out += " NumberOfComponents=\"" + std::to_string(components) + "\"";
-  out += enc == VtkEncoding::binary ? " format=\"binary\">\n" : " format=\"ascii\">\n";
-  if (enc == VtkEncoding::binary) {
-    // Little-endian host assumed (x86-64, aarch64), as VTK's byte_order attribute says.
-    std::vector<unsigned char> bytes(8 + scalars * sizeof(T));
-    const std::uint64_t n = scalars * sizeof(T);
-    std::memcpy(bytes.data(), &n, 8);
-    for (std::size_t k = 0; k < scalars; ++k) {
-      const T v = static_cast<T>(value(k));
-      std::memcpy(bytes.data() + 8 + k * sizeof(T), &v, sizeof(T));
-    }
-    base64(bytes, out);
-    out += "\n";
-  } else {
-    char buf[40];
-    for (std::size_t k = 0; k < scalars; ++k) {
-      if constexpr (std::is_floating_point_v<T>)
-        std::snprintf(buf, sizeof buf, "%.17g", static_cast<double>(value(k)));
-      else
-        std::snprintf(buf, sizeof buf, "%lld", static_cast<long long>(value(k)));
-      out += buf;
-      out += (k + 1) % 12 == 0 || k + 1 == scalars ? '\n' : ' ';
-    }
-  }
-  out += "</DataArray>\n";
-}
+std::string snapshot_name(std::uint64_t step) { return "vtk/step_" + std::to_string(step) + ".vtp"; }
 
 }  // namespace
 
@@ -97,69 +55,122 @@ std::vector<BeamEnds> broken_beams(const std::vector<BeamEnds>& initial, const B
   return out;
 }
 
-VtkSnapshot make_snapshot(const Model& model, const std::vector<BeamEnds>& initial) {
+VtkReference VtkReference::of(const Model& model) {
+  VtkReference r;
+  r.beams = beam_ends(model.beams);
+  r.beams_of.assign(model.particles.size(), 0);
+  for (const BeamEnds& e : r.beams) {
+    ++r.beams_of[e.i];
+    ++r.beams_of[e.j];
+  }
+  r.x0 = model.particles.px;
+  r.y0 = model.particles.py;
+  r.z0 = model.particles.pz;
+  return r;
+}
+
+VtkSnapshot make_snapshot(const Model& model, const VtkReference& reference, std::uint64_t step,
+                          double time_s) {
   VtkSnapshot s;
   s.particles = &model.particles;
+  s.reference = &reference;
+  s.step = step;
+  s.time_s = time_s;
+  const std::size_t n = model.particles.size();
   const analysis::FragmentLabels labels =
-      analysis::label_fragments(model.particles.size(), model.beams.i.data(), model.beams.j.data(),
+      analysis::label_fragments(n, model.beams.i.data(), model.beams.j.data(),
                                 model.beams.intact.data(), model.beams.size());
   s.fragment_id = labels.fragment_of;
-  s.fragment_size.resize(labels.fragment_of.size());
-  for (std::size_t i = 0; i < labels.fragment_of.size(); ++i)
+  s.fragment_size.resize(n);
+  for (std::size_t i = 0; i < n; ++i)
     s.fragment_size[i] = static_cast<std::uint32_t>(labels.size[labels.fragment_of[i]]);
-  s.broken = broken_beams(initial, model.beams);
+  std::vector<std::uint32_t> intact(n, 0);
+  const BeamStore& b = model.beams;
+  for (std::size_t k = 0; k < b.size(); ++k)
+    if (b.intact[k]) {
+      ++intact[b.i[k]];
+      ++intact[b.j[k]];
+    }
+  s.damage.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::uint32_t n0 = i < reference.beams_of.size() ? reference.beams_of[i] : 0;
+    s.damage[i] = n0 > 0 ? static_cast<float>(1.0 - double(std::min(intact[i], n0)) / n0) : 0.0f;
+  }
+  s.broken = broken_beams(reference.beams, model.beams);
   return s;
 }
 
 std::string vtp_text(const VtkSnapshot& s, VtkEncoding enc) {
   const ParticleStore& p = *s.particles;
+  const VtkReference& ref = *s.reference;
   const std::size_t n = p.size(), nl = s.broken.size();
+  VtkXmlArrays arrays(enc);
   std::string out;
-  out.reserve(n * (enc == VtkEncoding::binary ? 120 : 250) + nl * 40 + 1024);
   out += "<?xml version=\"1.0\"?>\n";
   out += "<VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"LittleEndian\" "
-         "header_type=\"UInt64\">\n<PolyData>\n";
+         "header_type=\"UInt64\"";
+  out += arrays.file_attributes();
+  out += ">\n<PolyData>\n<FieldData>\n";
+  arrays.data_array(out, "TimeValue", std::vector<double>{s.time_s * 1e6}, 1, 1);
+  arrays.data_array(out, "step", std::vector<std::int64_t>{static_cast<std::int64_t>(s.step)}, 1, 1);
+  std::vector<std::string> bits;
+  for (const tag::Bit& b : tag::bits)
+    bits.push_back(std::to_string(b.value) + " " + b.name + ": " + b.meaning);
+  arrays.string_array(out, "tag_bits", bits);
+  out += "</FieldData>\n";
   out += "<Piece NumberOfPoints=\"" + std::to_string(n) + "\" NumberOfVerts=\"" +
          std::to_string(n) + "\" NumberOfLines=\"" + std::to_string(nl) +
          "\" NumberOfStrips=\"0\" NumberOfPolys=\"0\">\n";
   out += "<PointData Scalars=\"fragment_size\" Vectors=\"velocity\">\n";
-  data_array<std::uint32_t>(out, "UInt32", "fragment_id", 1, n,
-                            [&](std::size_t k) { return s.fragment_id[k]; }, enc);
-  data_array<std::uint32_t>(out, "UInt32", "fragment_size", 1, n,
-                            [&](std::size_t k) { return s.fragment_size[k]; }, enc);
-  data_array<double>(out, "Float64", "velocity", 3, 3 * n, [&](std::size_t k) {
-    const std::size_t i = k / 3;
-    return k % 3 == 0 ? p.vx[i] : k % 3 == 1 ? p.vy[i] : p.vz[i];
-  }, enc);
-  data_array<double>(out, "Float64", "radius", 1, n, [&](std::size_t k) { return p.radius[k]; }, enc);
-  data_array<std::uint32_t>(out, "UInt32", "tag", 1, n, [&](std::size_t k) { return p.tag[k]; }, enc);
-  data_array<std::uint32_t>(out, "UInt32", "region", 1, n,
-                            [&](std::size_t k) { return std::uint32_t{p.region[k]}; }, enc);
+  arrays.data_array(out, "fragment_id", s.fragment_id);
+  arrays.data_array(out, "fragment_size", s.fragment_size);
+  arrays.data_array(out, "damage", s.damage);
+  arrays.data_array(out, "velocity", interleave(p.vx, p.vy, p.vz), 3);
+  arrays.data_array(out, "angular_velocity", interleave(p.wx, p.wy, p.wz), 3);
+  {
+    std::vector<double> d = interleave(p.px, p.py, p.pz);
+    const bool have_ref = ref.x0.size() == n;
+    for (std::size_t i = 0; i < n && have_ref; ++i) {
+      d[3 * i] -= ref.x0[i];
+      d[3 * i + 1] -= ref.y0[i];
+      d[3 * i + 2] -= ref.z0[i];
+    }
+    if (!have_ref) std::fill(d.begin(), d.end(), 0.0);
+    arrays.data_array(out, "displacement", d, 3);
+  }
+  arrays.data_array(out, "radius", p.radius);
+  arrays.data_array(out, "tag", p.tag);
+  arrays.data_array(out, "region", std::vector<std::uint32_t>(p.region.begin(), p.region.end()));
   out += "</PointData>\n<Points>\n";
-  data_array<double>(out, "Float64", "position", 3, 3 * n, [&](std::size_t k) {
-    const std::size_t i = k / 3;
-    return k % 3 == 0 ? p.px[i] : k % 3 == 1 ? p.py[i] : p.pz[i];
-  }, enc);
+  arrays.data_array(out, "position", interleave(p.px, p.py, p.pz), 3);
   out += "</Points>\n<Verts>\n";
-  data_array<std::int64_t>(out, "Int64", "connectivity", 1, n, [](std::size_t k) { return k; }, enc);
-  data_array<std::int64_t>(out, "Int64", "offsets", 1, n, [](std::size_t k) { return k + 1; }, enc);
+  std::vector<std::int64_t> ids(n);
+  for (std::size_t k = 0; k < n; ++k) ids[k] = static_cast<std::int64_t>(k);
+  arrays.data_array(out, "connectivity", ids);
+  for (std::size_t k = 0; k < n; ++k) ids[k] = static_cast<std::int64_t>(k + 1);
+  arrays.data_array(out, "offsets", ids);
   out += "</Verts>\n<Lines>\n";
-  data_array<std::int64_t>(out, "Int64", "connectivity", 1, 2 * nl, [&](std::size_t k) {
-    return k % 2 == 0 ? s.broken[k / 2].i : s.broken[k / 2].j;
-  }, enc);
-  data_array<std::int64_t>(out, "Int64", "offsets", 1, nl,
-                           [](std::size_t k) { return 2 * (k + 1); }, enc);
-  out += "</Lines>\n</Piece>\n</PolyData>\n</VTKFile>\n";
+  std::vector<std::int64_t> ends(2 * nl), offsets(nl);
+  for (std::size_t k = 0; k < nl; ++k) {
+    ends[2 * k] = s.broken[k].i;
+    ends[2 * k + 1] = s.broken[k].j;
+    offsets[k] = static_cast<std::int64_t>(2 * (k + 1));
+  }
+  arrays.data_array(out, "connectivity", ends);
+  arrays.data_array(out, "offsets", offsets);
+  out += "</Lines>\n</Piece>\n</PolyData>\n";
+  out += arrays.appended_data();
+  out += "</VTKFile>\n";
   return out;
 }
 
-void write_vtp(const std::filesystem::path& path, const VtkSnapshot& s, VtkEncoding enc) {
+void write_vtp(const fs::path& path, const VtkSnapshot& s, VtkEncoding enc) {
   write_file_atomic(path, vtp_text(s, enc));
 }
 
 std::string pvd_text(const std::vector<PvdEntry>& entries) {
   std::ostringstream o;
-  o.precision(10);
+  o.precision(17);
   o << "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\" "
        "byte_order=\"LittleEndian\">\n<Collection>\n";
   // timestep in µs: ParaView shows it as the time value.
@@ -170,43 +181,103 @@ std::string pvd_text(const std::vector<PvdEntry>& entries) {
   return o.str();
 }
 
-void write_pvd(const std::filesystem::path& path, const std::vector<PvdEntry>& entries) {
+void write_pvd(const fs::path& path, const std::vector<PvdEntry>& entries) {
   write_file_atomic(path, pvd_text(entries));
 }
 
+std::size_t VtkSeries::remove_unlisted() const {
+  std::size_t removed = 0;
+  std::error_code ec;
+  std::vector<std::string> listed;
+  for (const PvdEntry& e : entries_) listed.push_back(fs::path(e.file).filename().string());
+  if (fs::is_directory(dir_ / "vtk", ec))
+    for (const auto& f : fs::directory_iterator(dir_ / "vtk", ec)) {
+      const std::string name = f.path().filename().string();
+      const bool ours = name.rfind("step_", 0) == 0 && f.path().extension() == ".vtp";
+      if (ours && std::find(listed.begin(), listed.end(), name) == listed.end() &&
+          fs::remove(f.path(), ec))
+        ++removed;
+    }
+  if (entries_.empty() && fs::remove(pvd_path(), ec)) ++removed;
+  return removed;
+}
+
 void VtkSeries::write(const Model& model, std::uint64_t step, double time_s) {
-  const std::string name = "vtk/step_" + std::to_string(step) + ".vtp";
-  write_vtp(dir_ / name, make_snapshot(model, initial_));
-  // A final snapshot at a step already written (requested time = end) replaces, not repeats.
+  const std::string name = snapshot_name(step);
+  write_vtp(dir_ / name, make_snapshot(model, reference_, step, time_s));
   if (entries_.empty() || entries_.back().file != name) entries_.push_back({time_s * 1e6, name});
   write_pvd(pvd_path(), entries_);
 }
 
-std::optional<VtkSchedule> VtkSchedule::for_job(const nlohmann::json& output,
-                                                const std::filesystem::path& dir, const Model& model) {
-  if (dir.empty() || !output.is_object()) return std::nullopt;
-  std::vector<double> times_s;
+std::vector<std::uint64_t> VtkSchedule::steps(const nlohmann::json& output, double dt_s, double t_end_s,
+                                              std::vector<std::string>* warnings) {
+  std::vector<std::uint64_t> steps;
+  if (!output.is_object()) return steps;
+  const std::uint64_t last = step_at(t_end_s, dt_s);
   if (output.contains("vtk_times_us"))
-    for (const auto& t : output["vtk_times_us"]) times_s.push_back(t.get<double>() * 1e-6);
-  const bool final = output.value("vtk_final", false);
-  if (times_s.empty() && !final) return std::nullopt;
-  std::sort(times_s.begin(), times_s.end());
-  return VtkSchedule(VtkSeries(dir, beam_ends(model.beams)), std::move(times_s), final);
+    for (const auto& t : output["vtk_times_us"]) {
+      const double t_us = t.get<double>();
+      const std::uint64_t k = step_at(t_us * 1e-6, dt_s);
+      if (k <= last) {
+        steps.push_back(k);
+      } else if (warnings) {
+        std::ostringstream m;
+        m << "output.vtk_times_us: no snapshot at " << t_us << " us, after run.t_end_us = "
+          << t_end_s * 1e6;
+        warnings->push_back(m.str());
+      }
+    }
+  const double every_us = output.value("vtk_every_us", 0.0);
+  if (every_us > 0)
+    for (std::uint64_t k = 0; step_at(k * every_us * 1e-6, dt_s) <= last; ++k)
+      steps.push_back(step_at(k * every_us * 1e-6, dt_s));
+  if (output.value("vtk_final", false)) steps.push_back(last);
+  std::sort(steps.begin(), steps.end());
+  steps.erase(std::unique(steps.begin(), steps.end()), steps.end());
+  return steps;
 }
 
-void VtkSchedule::on_check(const Model& model, std::uint64_t step, double time_s) {
-  // One file however many requested times this check passed (they would be identical).
-  if (!due(time_s)) return;
-  while (next_ < times_s_.size() && time_s >= times_s_[next_] * (1 - 1e-12)) ++next_;
+std::optional<VtkSchedule> VtkSchedule::for_job(const nlohmann::json& output, const fs::path& dir,
+                                                const Model& model, double dt_s, double t_end_s) {
+  if (dir.empty()) return std::nullopt;
+  std::vector<std::string> warnings;
+  std::vector<std::uint64_t> at = steps(output, dt_s, t_end_s, &warnings);
+  if (at.empty()) return std::nullopt;
+  VtkSchedule s(VtkSeries(dir, VtkReference::of(model)), std::move(at));
+  s.warnings_ = std::move(warnings);
+  return s;
+}
+
+bool VtkSchedule::at_step(const Model& model, std::uint64_t step, double time_s) {
+  if (next_ >= steps_.size() || steps_[next_] != step) return false;
+  ++next_;
   series_.write(model, step, time_s);
+  return true;
 }
 
-void VtkSchedule::at_end(const Model& model, std::uint64_t step, double time_s) {
-  if (final_) series_.write(model, step, time_s);
+void VtkSchedule::resume(std::vector<PvdEntry> written, std::uint64_t step) {
+  series_.restore_entries(std::move(written));
+  next_ = static_cast<std::size_t>(std::upper_bound(steps_.begin(), steps_.end(), step) - steps_.begin());
+  series_.remove_unlisted();
+  if (!series_.entries().empty()) write_pvd(series_.pvd_path(), series_.entries());
 }
 
 nlohmann::json VtkSchedule::to_json() const {
-  return {{"pvd", series_.pvd_path().string()}, {"files", series_.entries().size()}};
+  nlohmann::json times = nlohmann::json::array();
+  for (const PvdEntry& e : series_.entries()) times.push_back(e.time_us);
+  return {{"pvd", series_.pvd_path().string()}, {"files", series_.entries().size()}, {"times_us", times}};
+}
+
+nlohmann::json VtkSchedule::entries_json() const {
+  nlohmann::json j = nlohmann::json::array();
+  for (const PvdEntry& e : series_.entries()) j.push_back({e.time_us, e.file});
+  return j;
+}
+
+std::vector<PvdEntry> VtkSchedule::entries_from_json(const nlohmann::json& j) {
+  std::vector<PvdEntry> out;
+  for (const auto& e : j) out.push_back({e[0].get<double>(), e[1].get<std::string>()});
+  return out;
 }
 
 }  // namespace brisance

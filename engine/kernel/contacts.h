@@ -79,11 +79,38 @@ class Contacts {
     for (auto* v : {&dfx_, &dfy_, &dfz_, &dtx_, &dty_, &dtz_}) v->clear();
   }
 
+  /// What survives between steps and decides later steps' bits: the candidate list, its
+  /// reference positions and neighbour lists with their joining beams (the summation order of
+  /// every contact force), and the counters that decide the next rebuild. The grid and the
+  /// per-step buffers are rebuilt from these.
+  struct ListState {
+    std::vector<std::uint32_t> members;
+    std::vector<double> ref_x, ref_y, ref_z;
+    std::vector<std::uint32_t> nbr_offset;
+    std::vector<std::vector<std::uint32_t>> block_nbr;
+    std::vector<std::uint32_t> bond;
+    std::uint64_t bonds_beam_count = 0;
+    bool beam_ends_ordered = false;
+    std::uint64_t rebuilds = 0;
+    std::uint64_t tagged_at_build = 0;
+    /// f(field) for every field, in one fixed order (a checkpoint writes and reads them so).
+    template <class Self, class F>
+    static void fields(Self& s, F&& f) {
+      f(s.members), f(s.ref_x), f(s.ref_y), f(s.ref_z), f(s.nbr_offset), f(s.block_nbr), f(s.bond);
+      f(s.bonds_beam_count), f(s.beam_ends_ordered), f(s.rebuilds), f(s.tagged_at_build);
+    }
+  };
+  ListState list_state() const;
+  void restore_list_state(ListState s);
+
   std::size_t candidates() const { return members_.size(); }
   const ContactParameters& parameters() const { return params_; }
   std::uint64_t rebuilds() const { return rebuilds_; }
 
  private:
+  /// f(state field, member) for every ListState field and the member it mirrors.
+  template <class State, class Self, class F>
+  static void pair_fields(State& s, Self& c, F&& f);
   /// Members per block of the neighbour search (and of its buffers).
   static constexpr std::size_t kSearchBlock = 512;
   /// Entry marks in bond_: no intact beam joined the pair at the build, or more than one did.

@@ -28,6 +28,8 @@ struct EnergyAccount {
            external_work_J - contact_onset_J;
   }
   nlohmann::json to_json() const;
+  /// The accounts of to_json() back (total_J is derived, not read).
+  static EnergyAccount from_json(const nlohmann::json& j);
 };
 
 }  // namespace brisance

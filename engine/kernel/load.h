@@ -4,6 +4,8 @@
 #include "engine/common/exact_sum.h"
 #include "engine/model/model.h"
 #include "engine/model/renumbering.h"
+#include "engine/kernel/state_io.h"
+#include "engine/model/particle_store.h"
 
 namespace brisance {
 
@@ -23,6 +25,11 @@ class Load {
   /// (areas, counts, impedances) stay as they were. Throws RunError for a load that cannot be
   /// split.
   virtual void renumber(const ParticleRenumbering& r, const Model& m);
+  /// What apply() changes (work, last forces and positions, closed windows), for a checkpoint.
+  /// What the constructor derives from the scene is not saved: a resumed run constructs the
+  /// load on the same freshly built scene, then restores this.
+  virtual void save_state(StateWriter& out) const = 0;
+  virtual void restore_state(StateReader& in) = 0;
 };
 
 }  // namespace brisance

@@ -12,14 +12,14 @@ const char* to_string(RunStatus s) {
     case RunStatus::unstable: return "unstable";
     case RunStatus::non_finite: return "non_finite";
     case RunStatus::cancelled: return "cancelled";
+    case RunStatus::interrupted: return "interrupted";
   }
   return "?";
 }
 
-RunOutcome run_until(Simulation& sim, const RunLoopSettings& s) {
-  RunOutcome out;
-  // Round so that t_end is reached within half a step, whatever the floating-point sum does.
-  const auto total = static_cast<std::uint64_t>(std::llround(s.t_end_s / sim.dt_s()));
+RunOutcome run_until(Simulation& sim, const RunLoopSettings& s, const RunOutcome* resumed) {
+  RunOutcome out = resumed ? *resumed : RunOutcome{};
+  const std::uint64_t total = step_at(s.t_end_s, sim.dt_s());
   const std::uint64_t every = std::max<std::uint64_t>(1, s.check_every_steps);
   auto check = [&]() -> bool {
     if (!sim.state_finite()) {
@@ -48,11 +48,20 @@ RunOutcome run_until(Simulation& sim, const RunLoopSettings& s) {
     }
     return true;
   };
-  if (sim.steps() == 0) sim.start();
-  if (!check()) return out;
+  auto hook = [&]() -> bool {
+    if (!s.at_step || s.at_step(sim, out)) return true;
+    out.status = RunStatus::interrupted;
+    out.reason = "interrupted at step " + std::to_string(sim.steps()) + " (a checkpoint was written)";
+    return false;
+  };
+  if (!resumed) {
+    if (sim.steps() == 0) sim.start();
+    if (!check() || !hook()) return out;
+  }
   while (sim.steps() < total) {
     sim.step();
     if ((sim.steps() % every == 0 || sim.steps() == total) && !check()) return out;
+    if (!hook()) return out;
   }
   return out;
 }

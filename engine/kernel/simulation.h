@@ -10,6 +10,7 @@
 // count and any split of the blocks over ranks.
 #include <cstdint>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "engine/kernel/beam_forces.h"
@@ -36,6 +37,34 @@ struct SimulationSettings {
 
 /// Smallest positive particle diameter, m (0 for a store without particles).
 double min_diameter_m(const ParticleStore& p);
+
+/// Everything a Simulation changes while it runs, besides the Model's particles and beams: a
+/// checkpoint saves it, and restore() puts it back into a Simulation made like the original
+/// (same model as built, settings and loads), so the run continues to the same bits. The
+/// accounts stay exact sums (ExactSum), so a resumed run adds on to the same exact values.
+struct SimulationState {
+  double time_s = 0;
+  std::uint64_t steps = 0;
+  std::uint64_t broken_total = 0, broken_since_compact = 0;
+  ExactSum damping_dissipated_J, bond_damping_dissipated_J, broken_energy_J, broken_power_W,
+      contact_onset_J, contact_power_kicks_W, contact_rate_eighths, contact_power_W, contact_rate;
+  double initial_total_J = 0, energy_scale_J = 0;
+  bool started = false;
+  BondDampingSums bond_damping;    ///< the last beam pass's damping loads (the next kick books them)
+  Contacts::ListState contacts;
+  std::vector<std::string> loads;  ///< each load's Load::save_state bytes, in add_load order
+  /// f(field) for every field but the contacts and loads, in one fixed order (a checkpoint
+  /// writes and reads them so).
+  template <class Self, class F>
+  static void fields(Self& s, F&& f) {
+    f(s.time_s), f(s.steps), f(s.broken_total), f(s.broken_since_compact);
+    f(s.damping_dissipated_J), f(s.bond_damping_dissipated_J), f(s.broken_energy_J), f(s.broken_power_W);
+    f(s.contact_onset_J), f(s.contact_power_kicks_W), f(s.contact_rate_eighths), f(s.contact_power_W);
+    f(s.contact_rate), f(s.initial_total_J), f(s.energy_scale_J), f(s.started);
+    f(s.bond_damping.fx), f(s.bond_damping.fy), f(s.bond_damping.fz);
+    f(s.bond_damping.tx), f(s.bond_damping.ty), f(s.bond_damping.tz);
+  }
+};
 
 class Simulation {
  public:
@@ -85,6 +114,12 @@ class Simulation {
   /// False if any owned position or velocity is not finite (on any rank).
   bool state_finite() const;
 
+  SimulationState state() const;
+  /// Call on a Simulation constructed and given its loads as the saved one was, after the
+  /// Model's particles and beams were restored (the adjacency is rebuilt from the beams).
+  /// Throws InputError("checkpoint", ...) when the state does not fit (other load count).
+  void restore(SimulationState s);
+
  private:
   void compute_forces();
   KickSums kick(double factor);  // second half kick; energy the dampings removed in it
@@ -95,6 +130,9 @@ class Simulation {
   bool contacts_may_change(std::uint64_t newly_broken) const {
     return newly_broken > 0 || exchange_ != nullptr;  // a ghost's tag can change with no local break
   }
+  /// f(state field, member) for every field of SimulationState::fields and the member it mirrors.
+  template <class State, class Self, class F>
+  static void pair_fields(State& s, Self& sim, F&& f);
 
   Model& model_;
   SimulationSettings settings_;

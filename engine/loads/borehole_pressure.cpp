@@ -135,3 +135,21 @@ void BoreholePressure::apply(double t_s, ParticleStore& p) {
 }
 
 }  // namespace brisance
+
+namespace brisance {
+
+void BoreholePressure::save_state(StateWriter& out) const {
+  out.put(wall_closed_);
+  out.put(post_closed_);
+  wall_work_.save_state(out);
+  post_work_.save_state(out);
+}
+
+void BoreholePressure::restore_state(StateReader& in) {
+  in.get(wall_closed_);
+  in.get(post_closed_);
+  wall_work_.restore_state(in);
+  post_work_.restore_state(in);
+}
+
+}  // namespace brisance

@@ -71,6 +71,8 @@ class BoreholePressure : public Load {
     return w;
   }
   void renumber(const ParticleRenumbering& r, const Model& m) override;
+  void save_state(StateWriter& out) const override;
+  void restore_state(StateReader& in) override;
 
   const std::vector<std::uint32_t>& wall_particles() const { return wall_; }
   double wall_area_m2() const { return wall_area_m2_; }

@@ -47,6 +47,8 @@ class CrackPressure : public Load {
   double work_J() const override { return surfaces_->work_J(); }
   ExactSum work() const override { return surfaces_->work(); }
   void renumber(const ParticleRenumbering& r, const Model& m) override { surfaces_->renumber(r, m); }
+  void save_state(StateWriter& out) const override { surfaces_->save_state(out); }
+  void restore_state(StateReader& in) override { surfaces_->restore_state(in); }
   const SurfacePressure& surfaces() const { return *surfaces_; }
   double P_conf_Pa() const { return s_.p0 * s_.P_app_Pa; }
 

@@ -37,6 +37,8 @@ class Grinding : public Load {
     keep_entries(mass_kg_, kept);
     work_.keep(kept);
   }
+  void save_state(StateWriter& out) const override { work_.save_state(out); }
+  void restore_state(StateReader& in) override { work_.restore_state(in); }
   double z_mid_m() const { return s_.z_mid_m; }
 
  private:

@@ -30,6 +30,8 @@ class Inflation : public Load {
     keep_entries(mass_kg_, kept);
     work_.keep(kept);
   }
+  void save_state(StateWriter& out) const override { work_.save_state(out); }
+  void restore_state(StateReader& in) override { work_.restore_state(in); }
 
  private:
   InflationSettings s_;

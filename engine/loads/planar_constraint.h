@@ -29,6 +29,8 @@ class PlanarConstraint : public Load {
     begin_ = m.owned_begin();
     end_ = m.owned_end();
   }
+  void save_state(StateWriter& out) const override { out.put(work_); }
+  void restore_state(StateReader& in) override { in.get(work_); }
 
  private:
   // The particles held: all of the store, or a rank's owned range (whole blocks of kBlock).

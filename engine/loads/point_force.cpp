@@ -25,3 +25,21 @@ void PointForces::apply(double t_s, ParticleStore& p) {
 }
 
 }  // namespace brisance
+
+namespace brisance {
+
+void PointForces::save_state(StateWriter& out) const {
+  out.put(last_force_);
+  out.put(last_position_);
+  out.put(first_);
+  out.put(work_J_);
+}
+
+void PointForces::restore_state(StateReader& in) {
+  in.get(last_force_);
+  in.get(last_position_);
+  in.get(first_);
+  in.get(work_J_);
+}
+
+}  // namespace brisance

@@ -15,6 +15,8 @@ class PointForces : public Load {
   PointForces(std::vector<std::uint32_t> particles, std::function<Vec3(double, std::size_t)> force_N);
   void apply(double t_s, ParticleStore& p) override;
   double work_J() const override { return work_J_; }
+  void save_state(StateWriter& out) const override;
+  void restore_state(StateReader& in) override;
 
  private:
   std::vector<std::uint32_t> particles_;

@@ -56,6 +56,8 @@ class QuietBoundary : public Load {
   double work_J() const override { return work_.work_J(); }
   ExactSum work() const override { return work_.work(); }
   void renumber(const ParticleRenumbering& r, const Model&) override { work_.keep(r.apply(particles_)); }
+  void save_state(StateWriter& out) const override { work_.save_state(out); }
+  void restore_state(StateReader& in) override { work_.restore_state(in); }
   const std::vector<std::uint32_t>& particles() const { return particles_; }
   double eta_normal_N_s_m() const { return eta_n_; }  ///< per particle
   double eta_tangential_N_s_m() const { return eta_t_; }

@@ -125,3 +125,29 @@ SurfaceFace box_face(const ParticleStore& p, int axis, bool high, double depth_m
 }
 
 }  // namespace brisance
+
+namespace brisance {
+
+void SurfacePressure::save_state(StateWriter& out) const {
+  out.put(static_cast<std::uint64_t>(detached_.size()));
+  for (const auto& d : detached_) out.put(d);
+  out.put(calls_since_check_);
+  out.put(closed_);
+  work_.save_state(out);
+}
+
+void SurfacePressure::restore_state(StateReader& in) {
+  if (in.get<std::uint64_t>() != detached_.size())
+    throw InputError("checkpoint", "surface pressure: the checkpoint has another patch count");
+  for (auto& d : detached_) {
+    const std::size_t n = d.size();
+    in.get(d);
+    if (d.size() != n)
+      throw InputError("checkpoint", "surface pressure: the checkpoint has another face size");
+  }
+  in.get(calls_since_check_);
+  in.get(closed_);
+  work_.restore_state(in);
+}
+
+}  // namespace brisance

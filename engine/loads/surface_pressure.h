@@ -42,6 +42,8 @@ class SurfacePressure : public Load {
   ExactSum work() const override { return work_.work(); }
   /// Each patch keeps its area and its particle count n (a face particle's share stays area/n).
   void renumber(const ParticleRenumbering& r, const Model& m) override;
+  void save_state(StateWriter& out) const override;
+  void restore_state(StateReader& in) override;
   const std::vector<PressurePatch>& patches() const { return patches_; }
   /// Face particles (counted once per patch) released because they lost all their beams.
   std::size_t detached_count() const;

@@ -10,6 +10,7 @@
 #include "engine/common/exact_sum.h"
 #include "engine/common/vec3.h"
 #include "engine/model/renumbering.h"
+#include "engine/kernel/state_io.h"
 
 namespace brisance {
 
@@ -35,6 +36,18 @@ class WorkMeter {
     keep_entries(last_force_, kept);
     keep_entries(last_position_, kept);
     keep_entries(seen_, kept);
+  }
+  void save_state(StateWriter& out) const {
+    out.put(last_force_);
+    out.put(last_position_);
+    out.put(seen_);
+    out.put(work_);
+  }
+  void restore_state(StateReader& in) {
+    in.get(last_force_);
+    in.get(last_position_);
+    in.get(seen_);
+    in.get(work_);
   }
 
  private:

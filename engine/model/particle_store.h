@@ -16,6 +16,20 @@ inline constexpr std::uint32_t fixed = 1u << 2;         ///< velocity held at ze
 inline constexpr std::uint32_t quiet = 1u << 3;         ///< in an absorbing (quiet) boundary layer
 inline constexpr std::uint32_t load_surface = 1u << 4;  ///< receives a surface load
 inline constexpr std::uint32_t contact_candidate = free_surface | lost_beam;
+
+/// Each bit's value, name and meaning, for files that carry the tags (VTK field data).
+struct Bit {
+  std::uint32_t value;
+  const char* name;
+  const char* meaning;
+};
+inline constexpr Bit bits[] = {
+    {free_surface, "free_surface", "on a free surface of the scene (contact candidate)"},
+    {lost_beam, "lost_beam", "has lost at least one beam (contact candidate)"},
+    {fixed, "fixed", "velocity held at zero (clamped)"},
+    {quiet, "quiet", "in an absorbing (quiet) boundary layer"},
+    {load_surface, "load_surface", "receives a surface load"},
+};
 }  // namespace tag
 
 struct ParticleStore {

@@ -10,29 +10,14 @@
 #include "engine/io/job_schema.h"
 #include "engine/kernel/stable_timestep.h"
 #include "engine/scene/scene_builder.h"
+#include "tests/api/small_jobs.h"
 
 namespace brisance {
 namespace {
 
 using json = nlohmann::json;
 
-/// The shipped example shrunk to seconds: Ø30×30 mm, Ø6 mm hole, 2 mm FCC particles, 8 µs.
-/// P_peak is lowered to 20 MPa: with a hole of one fifth of the diameter (the lab's is 1/14)
-/// 85 MPa shatters nearly every beam of so small a cylinder, and the kernel's energy balance
-/// then drifts past 10 % (measured 0.31 without, 0.36 with the quiet mantle; 0.04 at 20 MPa).
-json small_blast() {
-  std::ifstream in(std::string(BRISANCE_SOURCE_DIR) + "/examples/cylinder_blast.json");
-  json job = json::parse(in);
-  job["scene"]["diameter_mm"] = 30;
-  job["scene"]["length_mm"] = 30;
-  job["scene"]["hole_diameter_mm"] = 6;
-  job["scene"]["particle_diameter_mm"] = 2;
-  job["scene"]["packing"] = "fcc";
-  job["load"]["stemming_mm"] = 5;
-  job["load"]["P_peak_MPa"] = 20;
-  job["run"]["t_end_us"] = 8;
-  return job;
-}
+using small_jobs::small_blast;
 
 double radius_m(const ParticleStore& p, std::uint32_t i) { return std::hypot(p.px[i], p.py[i]); }
 
@@ -147,20 +132,7 @@ TEST(JobLoads, InflationAndGrindingRunAndDoWork) {
 // 30 µs): both loads must break the specimen into fragments, not merely do work on it.
 TEST(JobLoads, TinyInflationAndGrindingJobsFracture) {
   for (const char* kind : {"inflation", "grinding"}) {
-    std::ifstream in(std::string(BRISANCE_SOURCE_DIR) + "/examples/" + kind + ".json");
-    json job = json::parse(in);
-    job["scene"]["diameter_mm"] = 24;
-    job["scene"]["length_mm"] = 12;
-    job["scene"]["hole_diameter_mm"] = 4;
-    job["scene"]["particle_diameter_mm"] = 2;
-    job["analysis"]["fit"] = "none";
-    // Quasi-statically the body force breaks beams once rho·a·R ≈ E·strain_threshold: a 12 mm
-    // radius needs 3x the acceleration of the example's 35 mm, and 45 µs are short: rates 50x
-    // (grinding at 1e11: 4 fragments at 30 µs, 79 at 45 µs, 359 at 60 µs).
-    for (const char* rate :
-         {"inflation_rate_N_per_kg_s", "axial_rate_N_per_kg_s", "tangential_rate_N_per_kg_s"})
-      if (job["load"].contains(rate)) job["load"][rate] = 1e11;
-    job["run"]["t_end_us"] = 45;
+    const json job = small_jobs::tiny_body_force(kind);
     const json result = run_job(job, {});
     EXPECT_EQ(result["status"], "succeeded") << kind;
     EXPECT_GT(result["broken_beams"].get<std::uint64_t>(), 0u) << kind;

@@ -1,0 +1,579 @@
+#include "engine/api/job_runner.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <omp.h>
+#include <sstream>
+#include <unistd.h>
+
+#include "engine/analysis/fit_api.h"
+#include "engine/api/bands.h"
+#include "engine/api/disk_analysis.h"
+#include "engine/api/load_factory.h"
+#include "engine/api/rank_split.h"
+#include "engine/api/run_files.h"
+#include "engine/api/state_hash.h"
+#include "engine/common/utc_time.h"
+#include "engine/common/version.h"
+#include "engine/io/history.h"
+#include "engine/io/job_schema.h"
+#include "engine/io/vtk_writer.h"
+#include "engine/kernel/run_loop.h"
+#include "engine/kernel/stable_timestep.h"
+#include "engine/loads/initial_velocity.h"
+#include "engine/scene/scene_builder.h"
+
+namespace brisance {
+
+namespace {
+
+namespace fs = std::filesystem;
+using json = nlohmann::json;
+using clock_type = std::chrono::steady_clock;
+
+double seconds_since(clock_type::time_point t0) {
+  return std::chrono::duration<double>(clock_type::now() - t0).count();
+}
+clock_type::time_point seconds_before_now(double s) {
+  return clock_type::now() - std::chrono::duration_cast<clock_type::duration>(std::chrono::duration<double>(s));
+}
+
+std::string hex64(std::uint64_t v) {
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(v));
+  return hex;
+}
+
+analysis::FitOptions fit_options_from(const json& a) {
+  analysis::FitOptions o;
+  o.law = a["fit"].get<std::string>();
+  if (a.contains("fine_mm")) o.fine_mm = {{a["fine_mm"][0].get<double>(), a["fine_mm"][1].get<double>()}};
+  if (a.contains("inter_mm"))
+    o.inter_mm = {{a["inter_mm"][0].get<double>(), a["inter_mm"][1].get<double>()}};
+  return o;
+}
+
+RunStatus status_from(const std::string& s) {
+  for (RunStatus r : {RunStatus::completed, RunStatus::unstable, RunStatus::non_finite,
+                      RunStatus::cancelled, RunStatus::interrupted})
+    if (s == to_string(r)) return r;
+  throw InputError("checkpoint", "unknown replica status \"" + s + "\" in the checkpoint");
+}
+
+struct ReplicaOutcome {
+  json scene_summary;
+  EnergyAccount energy;
+  StableTimestep dt;
+  double dt_s = 0;
+  std::uint64_t steps = 0, particles = 0, broken = 0;
+  double wall_s = 0;
+  std::uint64_t state_hash = 0;
+  RunOutcome run;
+  json disk;  // disk scenes: radial cracks, crushed zone (engine/api/disk_analysis.h)
+
+  json to_json() const {
+    return {{"scene_summary", scene_summary},
+            {"energy", energy.to_json()},
+            {"dt", {dt.dt_crit_s, dt.omega_beams_rad_s, dt.omega_contact_rad_s, dt.lanczos_iterations,
+                    dt.bond_damping_rate_per_s}},
+            {"dt_s", dt_s},
+            {"steps", steps},
+            {"particles", particles},
+            {"broken", broken},
+            {"wall_s", wall_s},
+            {"state_hash", state_hash},
+            {"run", {{"status", to_string(run.status)}, {"reason", run.reason},
+                     {"energy", run.energy.to_json()}, {"max_balance_error", run.max_balance_error}}},
+            {"disk", disk}};
+  }
+  static ReplicaOutcome from_json(const json& j) {
+    ReplicaOutcome o;
+    o.scene_summary = j.at("scene_summary");
+    o.energy = EnergyAccount::from_json(j.at("energy"));
+    const json& dt = j.at("dt");
+    o.dt.dt_crit_s = dt[0].get<double>();
+    o.dt.omega_beams_rad_s = dt[1].get<double>();
+    o.dt.omega_contact_rad_s = dt[2].get<double>();
+    o.dt.lanczos_iterations = dt[3].get<int>();
+    o.dt.bond_damping_rate_per_s = dt[4].get<double>();
+    o.dt_s = j.at("dt_s").get<double>();
+    o.steps = j.at("steps").get<std::uint64_t>();
+    o.particles = j.at("particles").get<std::uint64_t>();
+    o.broken = j.at("broken").get<std::uint64_t>();
+    o.wall_s = j.at("wall_s").get<double>();
+    o.state_hash = j.at("state_hash").get<std::uint64_t>();
+    const json& r = j.at("run");
+    o.run.status = status_from(r.at("status").get<std::string>());
+    o.run.reason = r.at("reason").get<std::string>();
+    o.run.energy = EnergyAccount::from_json(r.at("energy"));
+    o.run.max_balance_error = r.at("max_balance_error").get<double>();
+    o.disk = j.at("disk");
+    return o;
+  }
+};
+
+/// One run of a job, possibly continued from a checkpoint. Holds what carries from replica to
+/// replica and what a checkpoint must save besides the kernel's state.
+class JobRunner {
+ public:
+  JobRunner(const json& job, const RunControl& control, std::optional<CheckpointContents> resume);
+  json run();
+
+ private:
+  ReplicaOutcome run_replica(int rep);
+  bool save_checkpoint(int rep, const Model& model, const Simulation& sim, const RunOutcome& so_far,
+                       std::uint64_t fingerprint, double dt_s, double replica_wall_s,
+                       const std::optional<VtkSchedule>& vtk);
+  void report_progress(const Simulation& s, int rep, std::uint64_t particles, double rep_wall_s,
+                       bool force);
+  void write_final_progress(const char* status);
+  json result_document() const;
+  void event(EventLevel level, const std::string& message) const {
+    if (control_.on_event) control_.on_event(level, message);
+  }
+  double wall_s() const { return seconds_since(wall0_); }
+
+  const json& job_;
+  const RunControl& control_;
+  fs::path dir_;
+  int threads_ = 1;
+  Material material_;
+  double t_end_s_ = 0, history_every_s_ = 0, checkpoint_every_s_ = 0, checkpoint_every_wall_s_ = 0;
+  int replicas_ = 1;
+  std::uint64_t seed_ = 0;
+  std::optional<CheckpointContents> resume_;
+  int first_replica_ = 0;
+  RankSplit* split_ = nullptr;  // several MPI ranks: rank 0 alone writes files and the result
+  bool root_ = true;
+
+  std::vector<ReplicaOutcome> outcomes_;
+  std::vector<std::uint64_t> sizes_;
+  std::vector<double> volumes_;
+  std::optional<BandAccumulator> bands_;
+  std::uint64_t total_particle_steps_ = 0;
+  History history_;
+  std::optional<HistoryFile> history_file_;
+  json vtk_ = nullptr;          // the result's "vtk"
+  json decomposition_ = nullptr;  // a split run's ranks (RankPart::summary)
+  json resumes_ = json::array();  // provenance: every resume of this run
+  bool checkpoint_written_ = false;
+  json last_checkpoint_ = nullptr;
+  json progress_ = json::object();
+  clock_type::time_point wall0_, last_progress_;
+};
+
+JobRunner::JobRunner(const json& job, const RunControl& control, std::optional<CheckpointContents> resume)
+    : job_(job), control_(control), dir_(control.output_dir), resume_(std::move(resume)),
+      split_(control.ranks), root_(!split_ || split_->rank() == 0) {
+  if (control.threads > 0) omp_set_num_threads(control.threads);
+  threads_ = control.threads > 0 ? control.threads : omp_get_max_threads();
+  material_ = material_from_job(job["material"]);
+  const json& run = job["run"];
+  t_end_s_ = run["t_end_us"].get<double>() * 1e-6;
+  const double history_us = run["history_every_us"].get<double>();
+  history_every_s_ = (history_us > 0 ? history_us : run["t_end_us"].get<double>() / 100) * 1e-6;
+  checkpoint_every_s_ = run["checkpoint_every_us"].get<double>() * 1e-6;
+  checkpoint_every_wall_s_ = run["checkpoint_every_wall_s"].get<double>();
+  replicas_ = job["replicas"].get<int>();
+  seed_ = job["seed"].get<std::uint64_t>();
+  bands_ = bands_for_job(job);  // refuses bad radii before any run
+  if (split_ && split_->ranks() > 1) {
+    // Checkpoints hold one process's state; a split run would have to gather it (not yet).
+    if (checkpoint_every_s_ > 0 || checkpoint_every_wall_s_ > 0)
+      throw InputError(checkpoint_every_s_ > 0 ? "/run/checkpoint_every_us" : "/run/checkpoint_every_wall_s",
+                       "checkpoints need a run on one process; over " + std::to_string(split_->ranks()) +
+                           " MPI ranks set it to 0 (SIGTERM then stops the run without one)");
+    if (resume_) throw InputError("checkpoint", "a checkpoint is resumed on one process, not under mpirun");
+  }
+  wall0_ = last_progress_ = clock_type::now();
+
+  if (!resume_) {
+    if (!dir_.empty()) {
+      if (const std::size_t n = run_files::clear_outputs(dir_))
+        event(EventLevel::info, "removed " + std::to_string(n) + " files an earlier run left in " + dir_.string());
+      history_file_.emplace(dir_ / run_files::kHistory, history_);
+    }
+    return;
+  }
+  // Everything the checkpoint holds besides the current replica's kernel state.
+  const json& st = resume_->run;
+  first_replica_ = st.at("replica").get<int>();
+  for (const auto& o : st.at("completed")) outcomes_.push_back(ReplicaOutcome::from_json(o));
+  sizes_ = st.at("sizes").get<std::vector<std::uint64_t>>();
+  volumes_ = st.at("volumes").get<std::vector<double>>();
+  if (bands_ && !st.at("bands").is_null()) bands_->restore_sums(st.at("bands"));
+  total_particle_steps_ = st.at("total_particle_steps").get<std::uint64_t>();
+  history_ = History::from_rows_json(st.at("history"));
+  vtk_ = st.at("vtk_result");
+  resumes_ = st.at("resumes");
+  wall0_ = seconds_before_now(st.at("wall_s").get<double>());
+  const std::string writer = st.at("writer").get<std::string>();
+  const std::string here = std::string(version()) + " git " + git_commit();
+  if (writer != here)
+    event(EventLevel::warning, "the checkpoint was written by brisance " + writer + ", resumed by " + here +
+                                   ": if the kernel changed in between, the bits differ from an uninterrupted run");
+  resumes_.push_back({{"replica", first_replica_}, {"step", resume_->simulation.steps},
+                      {"t_us", resume_->simulation.time_s * 1e6}, {"utc", utc_timestamp()},
+                      {"threads", threads_}, {"writer", writer}});
+  last_checkpoint_ = st.at("checkpoint");
+  if (!dir_.empty()) history_file_.emplace(dir_ / run_files::kHistory, history_);
+  std::ostringstream m;
+  m << "resuming replica " << first_replica_ + 1 << "/" << replicas_ << " at step "
+    << resume_->simulation.steps << " (t = " << resume_->simulation.time_s * 1e6 << " us of "
+    << t_end_s_ * 1e6 << ")";
+  event(EventLevel::info, m.str());
+}
+
+bool JobRunner::save_checkpoint(int rep, const Model& model, const Simulation& sim, const RunOutcome& so_far,
+                                std::uint64_t fingerprint, double dt_s, double replica_wall_s,
+                                const std::optional<VtkSchedule>& vtk) {
+  const auto t0 = clock_type::now();
+  json completed = json::array();
+  for (const auto& o : outcomes_) completed.push_back(o.to_json());
+  const json checkpoint = {{"step", sim.steps()}, {"t_us", sim.time_s() * 1e6},
+                           {"replica", rep}, {"written_utc", utc_timestamp()}};
+  json st = {{"writer", std::string(version()) + " git " + git_commit()},
+             {"job", job_},
+             {"job_hash", job_hash(job_)},
+             {"replica", rep},
+             {"scene_fingerprint", hex64(fingerprint)},
+             {"dt_s", dt_s},
+             {"completed", completed},
+             {"sizes", sizes_},
+             {"volumes", volumes_},
+             {"bands", bands_ ? bands_->sums() : json(nullptr)},
+             {"total_particle_steps", total_particle_steps_},
+             {"history", history_.rows_json()},
+             {"vtk", vtk ? vtk->entries_json() : json::array()},
+             {"vtk_result", vtk ? vtk->to_json() : vtk_},
+             {"resumes", resumes_},
+             {"wall_s", wall_s()},
+             {"replica_wall_s", replica_wall_s},
+             {"run_loop", {{"max_balance_error", so_far.max_balance_error}, {"energy", so_far.energy.to_json()}}},
+             {"checkpoint", checkpoint}};
+  const fs::path path = dir_ / run_files::kCheckpoint;
+  try {
+    write_checkpoint(path, st, model, sim.state());
+  } catch (const InputError& e) {
+    event(EventLevel::warning, std::string("checkpoint not written (the previous one, if any, stays): ") + e.what());
+    return false;
+  }
+  last_checkpoint_ = checkpoint;
+  std::error_code ec;
+  const auto bytes = fs::file_size(path, ec);
+  std::ostringstream m;
+  m.precision(4);
+  m << "checkpoint at step " << sim.steps() << " (t = " << sim.time_s() * 1e6 << " us): "
+    << double(bytes) / (1 << 20) << " MiB in " << seconds_since(t0) << " s";
+  event(EventLevel::info, m.str());
+  return true;
+}
+
+void JobRunner::report_progress(const Simulation& s, int rep, std::uint64_t particles,
+                                double rep_wall_s, bool force) {
+  if (!control_.on_progress && dir_.empty()) return;
+  if (!force && seconds_since(last_progress_) < control_.progress_interval_s) return;
+  last_progress_ = clock_type::now();
+  Progress p;
+  const double rep_fraction = std::min(1.0, s.time_s() / t_end_s_);
+  p.fraction = (rep + rep_fraction) / replicas_;
+  p.simulated_us = s.time_s() * 1e6;
+  p.t_end_us = t_end_s_ * 1e6;
+  p.particle_steps_per_s = rep_wall_s > 0 ? double(s.steps()) * particles / rep_wall_s : 0;
+  p.broken_beams = s.broken_beams();
+  p.step = s.steps();
+  p.replica = rep;
+  p.eta_s = p.fraction > 0 ? wall_s() * (1 - p.fraction) / p.fraction : 0;
+  if (control_.on_progress) control_.on_progress(p);
+  progress_ = {{"status", "running"},        {"pid", ::getpid()},
+               {"replica", rep},             {"replicas", replicas_},
+               {"step", p.step},             {"simulated_us", p.simulated_us},
+               {"t_end_us", p.t_end_us},     {"fraction", p.fraction},
+               {"broken_beams", p.broken_beams}, {"particle_steps_per_s", p.particle_steps_per_s},
+               {"eta_s", p.eta_s},           {"wall_s", wall_s()},
+               {"checkpoint", last_checkpoint_}, {"updated_utc", utc_timestamp()}};
+  if (!dir_.empty()) {
+    try {
+      run_files::write_progress(dir_, progress_);
+    } catch (const InputError& e) {
+      event(EventLevel::warning, std::string("progress.json not written: ") + e.what());
+    }
+  }
+}
+
+void JobRunner::write_final_progress(const char* status) {
+  if (dir_.empty()) return;
+  progress_["status"] = status;
+  progress_["pid"] = ::getpid();
+  progress_["wall_s"] = wall_s();
+  progress_["checkpoint"] = std::string(status) == "interrupted" ? last_checkpoint_ : json(nullptr);
+  progress_["updated_utc"] = utc_timestamp();
+  try {
+    run_files::write_progress(dir_, progress_);
+  } catch (const InputError&) {
+    // The result says how the run ended; progress.json is a convenience.
+  }
+}
+
+ReplicaOutcome JobRunner::run_replica(int rep) {
+  const bool resuming = resume_ && rep == first_replica_;
+  ReplicaOutcome o;
+  SceneSummary summary;
+  Model model = build_scene(job_["scene"], material_, seed_ + rep, &summary);
+  const std::uint64_t fingerprint = scene_fingerprint(model);
+  o.scene_summary = summary.to_json();
+  o.particles = model.particles.size();
+  // Band membership is where a particle started: taken before the run moves it.
+  const std::vector<double> distance0_m =
+      bands_ && root_ ? axial_distances_m(model.particles) : std::vector<double>{};
+  std::optional<DiskRecorder> disk0;
+  if (job_["scene"]["kind"] == "disk" && root_) disk0.emplace(job_["scene"], model);
+  const json& load = job_["load"];
+  if (load["kind"] == "expansion") set_expansion_velocity(model.particles, load["strain_rate_per_s"].get<double>());
+
+  Adjacency adj;
+  adj.build(model.particles.size(), model.beams);
+  const ContactParameters cp = ContactParameters::from(material_, summary.d_min_m);
+  o.dt = stable_timestep(model, adj, cp.stiffness_N_m);
+  const double dt_safety = job_["run"]["dt_safety"].get<double>();
+  if (dt_safety > 1 && !job_["unsafe"].get<bool>()) {
+    std::ostringstream m;
+    m << "run.dt_safety = " << dt_safety << " gives dt = " << dt_safety * o.dt.dt_crit_s
+      << " s, above dt_crit = " << o.dt.dt_crit_s
+      << " s (the leapfrog diverges); allowed: <= 1, or set \"unsafe\": true";
+    throw InputError("/run/dt_safety", m.str());
+  }
+  o.dt_s = dt_safety * o.dt.dt_crit_s;
+  const std::uint64_t total = step_at(t_end_s_, o.dt_s);
+  // Snapshots show the first packing only.
+  std::optional<VtkSchedule> vtk = rep == 0 && control_.snapshots
+                                       ? VtkSchedule::for_job(job_["output"], dir_, model, o.dt_s, t_end_s_)
+                                       : std::nullopt;
+  if (vtk && !resuming)
+    for (const auto& w : vtk->warnings()) event(EventLevel::warning, w);
+  // Over ranks every rank takes part in gathering the whole model for a snapshot (rank 0 alone
+  // writes it), so every rank knows the snapshot steps.
+  const bool snapshots = split_ ? split_->any(vtk.has_value()) : vtk.has_value();
+  const std::vector<std::uint64_t> snapshot_steps =
+      snapshots ? VtkSchedule::steps(job_["output"], o.dt_s, t_end_s_) : std::vector<std::uint64_t>{};
+
+  SimulationSettings settings;
+  settings.dt_s = o.dt_s;
+  settings.neighbor_skin_m = job_["run"]["neighbor_skin_fraction"].get<double>() * summary.d_min_m;
+  settings.compact_every_steps = job_["run"]["compact_every_steps"].get<int>();
+  std::vector<std::unique_ptr<Load>> loads = job_loads(job_, model);
+  if (split_) settings.contact_d_min_m = min_diameter_m(model.particles);
+  // Over several ranks each keeps its part of the scene (and of the loads) from here on.
+  std::unique_ptr<RankPart> part =
+      split_ ? split_->split(model, loads, settings.neighbor_skin_m, settings.dt_s) : nullptr;
+  Simulation sim(part ? part->model() : model, settings);
+  if (part) sim.set_exchange(&part->exchange());
+  for (auto& l : loads) sim.add_load(std::move(l));
+
+  EverySchedule history_at(history_every_s_, o.dt_s, total, true);
+  EverySchedule checkpoint_at(checkpoint_every_s_, o.dt_s, total, false);
+  RunOutcome saved;
+  const RunOutcome* resumed = nullptr;
+  auto rep_t0 = clock_type::now();
+  if (resuming) {
+    const json& st = resume_->run;
+    if (st.at("scene_fingerprint").get<std::string>() != hex64(fingerprint) ||
+        st.at("dt_s").get<double>() != o.dt_s)
+      throw InputError("checkpoint",
+                       "the scene rebuilt from the checkpoint's job differs from the one it saved "
+                       "(another build of brisance, or a packing file that changed); it cannot be resumed");
+    model.particles = std::move(resume_->particles);
+    model.beams = std::move(resume_->beams);
+    sim.restore(std::move(resume_->simulation));
+    saved.max_balance_error = st.at("run_loop").at("max_balance_error").get<double>();
+    saved.energy = EnergyAccount::from_json(st.at("run_loop").at("energy"));
+    resumed = &saved;
+    rep_t0 = seconds_before_now(st.at("replica_wall_s").get<double>());
+    history_at.resume_after(sim.steps());
+    checkpoint_at.resume_after(sim.steps());
+    if (vtk) vtk->resume(VtkSchedule::entries_from_json(st.at("vtk")), sim.steps());
+    resume_.reset();
+  }
+
+  RunLoopSettings loop;
+  loop.t_end_s = t_end_s_;
+  loop.max_energy_error = job_["run"]["max_energy_error"].get<double>();
+  loop.check_every_steps = 50;
+  loop.on_check = [&](const Simulation& s, const EnergyAccount&) {
+    // Over ranks a stop must happen at the same step on every rank: an interrupt is folded into
+    // the cancel that all ranks agree on here (no checkpoint: they need one process).
+    const bool cancelled = (control_.cancel && control_.cancel->load()) ||
+                           (split_ && control_.interrupt && control_.interrupt->load());
+    if (split_ ? split_->any(cancelled) : cancelled) return false;
+    report_progress(s, rep, o.particles, seconds_since(rep_t0), s.steps() >= total);
+    return true;
+  };
+  auto last_checkpoint = clock_type::now();
+  std::size_t next_snapshot =
+      resuming ? std::upper_bound(snapshot_steps.begin(), snapshot_steps.end(), sim.steps()) - snapshot_steps.begin()
+               : 0;
+  loop.at_step = [&](Simulation& s, const RunOutcome& so_far) {
+    const std::uint64_t step = s.steps();
+    if (history_at.due(step)) {
+      history_.add(History::row(s, rep, wall_s(), !part));
+      if (history_file_) history_file_->append(history_.rows().back());
+    }
+    if (next_snapshot < snapshot_steps.size() && snapshot_steps[next_snapshot] == step) {
+      ++next_snapshot;
+      const auto t0 = clock_type::now();
+      const Model whole = part ? part->gather() : Model{};
+      if (vtk && vtk->at_step(part ? whole : model, step, s.time_s())) {
+        std::ostringstream m;
+        m.precision(4);
+        m << "snapshot " << vtk->series().entries().back().file << " (t = " << s.time_s() * 1e6 << " us) in "
+          << seconds_since(t0) << " s";
+        event(EventLevel::info, m.str());
+      }
+    }
+    if (split_) return true;  // stops come through on_check
+    const bool stop = control_.interrupt && control_.interrupt->load() && step < total;
+    if (dir_.empty()) return !stop;
+    const bool wall_due = checkpoint_every_wall_s_ > 0 && seconds_since(last_checkpoint) >= checkpoint_every_wall_s_;
+    if (stop || (step > 0 && step < total && (checkpoint_at.due(step) || wall_due))) {
+      const bool written = save_checkpoint(rep, model, s, so_far, fingerprint, o.dt_s, seconds_since(rep_t0), vtk);
+      if (stop) checkpoint_written_ = written;
+      last_checkpoint = clock_type::now();
+    }
+    return !stop;
+  };
+  o.run = run_until(sim, loop, resumed);
+  o.wall_s = seconds_since(rep_t0);
+  o.energy = o.run.energy;
+  o.steps = sim.steps();
+  o.broken = sim.broken_beams();
+  if (part) {
+    // The analysis below runs on rank 0, on the whole model in the global order.
+    model = part->gather();
+    json decomposition = part->summary();
+    if (root_) decomposition_ = std::move(decomposition);
+    if (!root_) return o;
+  }
+  o.state_hash = state_hash(model.particles);
+  if (vtk) {
+    // A failed run's last state is worth a look; an interrupted one is continued by resume.
+    const bool final = job_["output"].value("vtk_final", false);
+    if (final && o.run.status != RunStatus::completed && o.run.status != RunStatus::interrupted)
+      vtk->series().write(model, sim.steps(), sim.time_s());
+    vtk_ = vtk->to_json();
+  }
+  if (disk0) o.disk = disk0->measure(model);
+  total_particle_steps_ += o.steps * o.particles;
+
+  const analysis::FragmentLabels labels =
+      analysis::label_fragments(model.particles.size(), model.beams.i.data(), model.beams.j.data(),
+                                model.beams.intact.data(), model.beams.size());
+  std::vector<double> vol(labels.size.size(), 0.0);
+  for (std::size_t i = 0; i < model.particles.size(); ++i) {
+    const double r = model.particles.radius[i];
+    vol[labels.fragment_of[i]] += 4.0 / 3.0 * M_PI * r * r * r;
+  }
+  if (bands_) add_packing(*bands_, distance0_m, model.particles, labels);
+  sizes_.insert(sizes_.end(), labels.size.begin(), labels.size.end());
+  volumes_.insert(volumes_.end(), vol.begin(), vol.end());
+  return o;
+}
+
+json JobRunner::result_document() const {
+  json result;
+  result["status"] = "succeeded";
+  result["error"] = nullptr;
+  result["job"] = job_;
+  result["provenance"] = {{"version", version()}, {"git_commit", git_commit()},
+                          {"seed", seed_},        {"threads", threads_},
+                          {"ranks", split_ ? split_->ranks() : 1},
+                          {"job_hash", job_hash(job_)}};
+  if (!resumes_.empty()) result["provenance"]["resumes"] = resumes_;
+  const ReplicaOutcome& first = outcomes_.front();
+  result["scene"] = first.scene_summary;
+  result["dt_s"] = first.dt_s;
+  result["dt_crit_s"] = first.dt.dt_crit_s;
+  result["stable_timestep"] = {{"omega_beams_rad_s", first.dt.omega_beams_rad_s},
+                               {"omega_contact_rad_s", first.dt.omega_contact_rad_s},
+                               {"bond_damping_rate_per_s", first.dt.bond_damping_rate_per_s},
+                               {"lanczos_iterations", first.dt.lanczos_iterations}};
+  // Energies and counts: the last replica's account; replicas are listed individually.
+  result["energy"] = outcomes_.back().energy.to_json();
+  result["energy"]["max_balance_error"] = outcomes_.back().run.max_balance_error;
+  result["broken_beams"] = outcomes_.back().broken;
+  json reps = json::array();
+  std::uint64_t steps = 0;
+  std::uint64_t combined_hash = 1469598103934665603ull;
+  for (std::size_t k = 0; k < outcomes_.size(); ++k) {
+    const auto& o = outcomes_[k];
+    steps += o.steps;
+    combined_hash = (combined_hash ^ o.state_hash) * 1099511628211ull;
+    reps.push_back({{"seed", seed_ + k}, {"particles", o.particles}, {"steps", o.steps},
+                    {"broken_beams", o.broken}, {"wall_s", o.wall_s},
+                    {"energy_balance_error", o.energy.balance_error},
+                    {"status", to_string(o.run.status)}});
+    if (!o.disk.is_null()) reps.back()["disk"] = o.disk;
+  }
+  if (!first.disk.is_null()) result["disk"] = first.disk;
+  result["replicas"] = reps;
+  result["state_hash"] = hex64(combined_hash);
+  const double wall = wall_s();
+  result["timing"] = {{"wall_s", wall},
+                      {"steps", steps},
+                      {"particle_steps_per_s", wall > 0 ? total_particle_steps_ / wall : 0.0}};
+  json analyzed = analysis::analyze_fragments(sizes_, volumes_, fit_options_from(job_["analysis"]));
+  for (auto it = analyzed.begin(); it != analyzed.end(); ++it) result[it.key()] = it.value();
+  if (bands_) result["bands"] = bands_->to_json();
+  if (!vtk_.is_null()) result["vtk"] = vtk_;
+  if (!decomposition_.is_null()) result["decomposition"] = decomposition_;
+  result["history"] = history_.to_json();
+  return result;
+}
+
+json JobRunner::run() {
+  for (int rep = first_replica_; rep < replicas_; ++rep) {
+    outcomes_.push_back(run_replica(rep));
+    if (outcomes_.back().run.status != RunStatus::completed) break;
+  }
+  if (!root_) {
+    // Rank 0 writes the result; the others end with the same outcome.
+    const RunOutcome& last = outcomes_.back().run;
+    if (last.status == RunStatus::cancelled) throw RunCancelled("cancelled", json::object());
+    if (last.status != RunStatus::completed) throw RunFailure(last.reason, json::object());
+    return json::object();
+  }
+  json result = result_document();
+  const RunOutcome& last = outcomes_.back().run;
+  if (last.status == RunStatus::cancelled) {
+    write_final_progress("cancelled");
+    result["status"] = "cancelled";
+    result["error"] = "cancelled";
+    throw RunCancelled("cancelled", result);
+  }
+  if (last.status == RunStatus::interrupted) {
+    write_final_progress("interrupted");
+    std::string reason = last.reason;
+    if (!checkpoint_written_) reason = "interrupted at step " + std::to_string(outcomes_.back().steps) + " (no checkpoint written)";
+    result["status"] = "interrupted";
+    result["error"] = reason;
+    throw RunInterrupted(reason, result, checkpoint_written_);
+  }
+  if (last.status != RunStatus::completed) {
+    write_final_progress("failed");
+    result["status"] = "failed";
+    result["error"] = last.reason;
+    throw RunFailure(last.reason, result);
+  }
+  write_final_progress("completed");
+  return result;
+}
+
+}  // namespace
+
+json run_validated_job(const json& job, const RunControl& control, std::optional<CheckpointContents> resume) {
+  JobRunner runner(job, control, std::move(resume));
+  return runner.run();
+}
+
+}  // namespace brisance
