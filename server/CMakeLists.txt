@@ -1,5 +1,6 @@
-file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/http/*.cpp)
 add_library(brisance_server STATIC ${srcs})
 target_include_directories(brisance_server PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(brisance_server PUBLIC brisance_engine PkgConfig::HTTPLIB SQLite::SQLite3
+# The HTTP transport is Boost.Beast/Asio (header-only, from Debian's libboost-dev).
+target_link_libraries(brisance_server PUBLIC brisance_engine Boost::headers SQLite::SQLite3
                       TBB::tbb Threads::Threads)

@@ -1,11 +1,12 @@
 #include "server/job_service.h"
 
-#include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <sstream>
 
 #include "engine/common/error.h"
 #include "server/api_error.h"
+#include "server/json_body.h"
 
 namespace brisance::server {
 
@@ -36,23 +37,15 @@ std::string table_csv(const nlohmann::json& doc, const char* pointer, const char
   return out.str();
 }
 
-std::pair<double, double> parse_window(const std::string& key, const std::string& v) {
-  auto colon = v.find(':');
-  auto num = [&](std::string_view t) {
-    double x = 0;
-    auto [end, ec] = std::from_chars(t.data(), t.data() + t.size(), x);
-    if (t.empty() || ec != std::errc() || end != t.data() + t.size() || !std::isfinite(x) || x < 0)
-      throw ApiError(400, "invalid_parameter",
-                     key + "='" + v + "' must be LO:HI with numbers 0 <= LO < HI", key);
-    return x;
-  };
-  if (colon == std::string::npos)
-    throw ApiError(400, "invalid_parameter", key + "='" + v + "' must be LO:HI", key);
-  std::string_view sv(v);
-  double lo = num(sv.substr(0, colon)), hi = num(sv.substr(colon + 1));
-  if (!(lo < hi))
-    throw ApiError(400, "invalid_parameter", key + "='" + v + "' needs LO < HI", key);
-  return {lo, hi};
+// Counters grow past a million; the stream's default 6 significant digits would print
+// 1.23457e+10 and hide their increments.
+std::string prometheus_number(double x) {
+  char buf[40];
+  if (std::isfinite(x) && x == std::floor(x) && std::fabs(x) < 9007199254740992.0)
+    std::snprintf(buf, sizeof buf, "%.0f", x);
+  else
+    std::snprintf(buf, sizeof buf, "%.17g", x);
+  return buf;
 }
 
 void metric(std::ostringstream& out, const char* name, const char* type, const char* help) {
@@ -67,14 +60,7 @@ JobService::JobService(Store& store, WorkerPool& workers, EngineHooks engine, Se
 Submission JobService::submit(const std::string& body,
                               const std::optional<std::string>& idempotency_key) {
   if (idempotency_key) check_idempotency_key(*idempotency_key);
-  nlohmann::json job;
-  try {
-    job = nlohmann::json::parse(body);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw ApiError(400, "malformed_json",
-                   "the body is not valid JSON (byte " + std::to_string(e.byte) + "): " + e.what(),
-                   "");
-  }
+  nlohmann::json job = parse_json_body(body);
   if (!job.is_object())
     throw ApiError(400, "invalid_job", "a job is a JSON object, got " + std::string(job.type_name()),
                    "");
@@ -202,59 +188,6 @@ nlohmann::json JobService::query_results(const std::multimap<std::string, std::s
   return out;
 }
 
-nlohmann::json JobService::fit(const std::string& body, const std::string& content_type,
-                               const std::multimap<std::string, std::string>& params) {
-  nlohmann::json options = nlohmann::json::object();
-  std::string kind;
-  for (const auto& [k, v] : params) {
-    if (k == "fine") {
-      auto w = parse_window(k, v);
-      options["fine_mm"] = {w.first, w.second};
-    } else if (k == "inter") {
-      auto w = parse_window(k, v);
-      options["inter_mm"] = {w.first, w.second};
-    } else if (k == "x_min_mm") {
-      double x = 0;
-      auto [end, ec] = std::from_chars(v.data(), v.data() + v.size(), x);
-      if (v.empty() || ec != std::errc() || end != v.data() + v.size() || !(x > 0) || !std::isfinite(x))
-        throw ApiError(400, "invalid_parameter", "x_min_mm='" + v + "' must be a number > 0", k);
-      options["x_min_mm"] = x;
-    } else if (k == "fit") {
-      if (v != "auto" && v != "eq3_1" && v != "eq3_2" && v != "none")
-        throw ApiError(400, "invalid_parameter",
-                       "fit='" + v + "' is not one of auto, eq3_1, eq3_2, none", k);
-      options["fit"] = v;
-    } else if (k == "kind") {
-      if (v != "sieve" && v != "ns")
-        throw ApiError(400, "invalid_parameter", "kind='" + v + "' is not one of sieve, ns", k);
-      kind = v;
-    } else {
-      throw ApiError(400, "invalid_parameter",
-                     "unknown query parameter '" + k + "'; allowed: kind, fine, inter, x_min_mm, fit",
-                     k);
-    }
-  }
-  if (kind.empty()) kind = content_type.find("json") != std::string::npos ? "ns" : "sieve";
-  try {
-    if (kind == "sieve") return engine_.fit_sieve(body, options);
-    nlohmann::json doc;
-    try {
-      doc = nlohmann::json::parse(body);
-    } catch (const nlohmann::json::parse_error& e) {
-      throw ApiError(400, "malformed_json", std::string("the body is not valid JSON: ") + e.what());
-    }
-    if (!doc.is_object() || !doc.contains("n_s"))
-      throw ApiError(400, "invalid_fit_input", "expected {\"n_s\": [[s, n], ...]}", "/n_s");
-    for (const auto& [k, v] : doc.items())
-      if (k != "n_s")
-        throw ApiError(400, "invalid_fit_input", "unknown field '" + k + "'; only n_s is read",
-                       "/" + k);
-    return engine_.fit_ns(doc["n_s"], options);
-  } catch (const InputError& e) {
-    throw ApiError(400, "invalid_fit_input", e.what(), e.pointer());
-  }
-}
-
 std::string JobService::metrics_text() {
   std::ostringstream out;
   auto counts = store_.count_by_state();
@@ -269,10 +202,10 @@ std::string JobService::metrics_text() {
   Store::Totals t = store_.totals();
   metric(out, "brisance_job_run_seconds_total", "counter",
          "Wall seconds spent running jobs that have finished.");
-  out << "brisance_job_run_seconds_total " << t.run_s << "\n";
+  out << "brisance_job_run_seconds_total " << prometheus_number(t.run_s) << "\n";
   metric(out, "brisance_particle_steps_total", "counter",
          "Particle-steps simulated by jobs with a stored result.");
-  out << "brisance_particle_steps_total " << t.particle_steps << "\n";
+  out << "brisance_particle_steps_total " << prometheus_number(t.particle_steps) << "\n";
   metric(out, "brisance_results_total", "counter", "Stored results.");
   out << "brisance_results_total " << t.results << "\n";
   return out.str();

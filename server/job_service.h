@@ -56,11 +56,6 @@ class JobService {
   std::string plot_svg(std::int64_t id);
 
   nlohmann::json query_results(const std::multimap<std::string, std::string>& params);
-  /// POST /fits: `content_type` text/csv (sieving table mesh_mm,mpf_percent) or
-  /// application/json ({"n_s": [[s,n],...]}); options from query parameters.
-  nlohmann::json fit(const std::string& body, const std::string& content_type,
-                     const std::multimap<std::string, std::string>& params);
-
   /// Prometheus text exposition for /metrics.
   std::string metrics_text();
   /// 200 when the store answers; throws otherwise.

@@ -5,8 +5,9 @@
 #include <cstdio>
 #include <stdexcept>
 
-#include <httplib.h>
 #include <pthread.h>
+
+#include "engine/common/error.h"
 
 namespace brisance::server {
 
@@ -28,47 +29,35 @@ int ServiceApp::start() {
   service_ = std::make_unique<JobService>(*store_, *workers_, engine_,
                                           ServiceLimits{options_.max_queue, options_.max_particles});
 
-  http_ = std::make_unique<httplib::Server>();
-  int n = options_.http_threads;
-  http_->new_task_queue = [n] { return new httplib::ThreadPool(static_cast<std::size_t>(n)); };
-  // Clients such as wrk keep connections open; httplib's default of 5 requests per connection
-  // would spend most of the time reconnecting.
-  http_->set_keep_alive_max_count(1000);
-  // Without TCP_NODELAY, Nagle's algorithm and delayed ACKs hold each small response ~40 ms.
-  http_->set_tcp_nodelay(true);
-  // httplib's default socket options add SO_REUSEPORT, which lets a second server bind the same
-  // port and silently take half the connections; keep only SO_REUSEADDR (quick restarts).
-  http_->set_socket_options([](socket_t sock) {
-    int yes = 1;
-    setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, reinterpret_cast<const void*>(&yes), sizeof(yes));
-  });
-  http_->set_keep_alive_timeout(2);
-  http_->set_read_timeout(10);
-  http_->set_write_timeout(10);
-  HttpOptions ho{options_.token, options_.max_body_bytes};
-  routes_ = register_routes(*http_, *service_, counters_, ho);
+  fit_runner_ = std::make_unique<FitRunner>(options_.fits);
+  fit_service_ = std::make_unique<FitService>(engine_, *fit_runner_);
 
-  if (options_.port == 0) {
-    port_ = http_->bind_to_any_port(options_.host);
-  } else {
-    port_ = http_->bind_to_port(options_.host, options_.port) ? options_.port : -1;
-  }
-  if (port_ <= 0)
-    throw std::runtime_error("cannot listen on " + options_.host + ":" +
-                             std::to_string(options_.port));
+  http_ = std::make_unique<HttpServer>(
+      options_.http, make_request_handler(router_, HttpOptions{options_.token}),
+      [](int status, const std::string& code, const std::string& message) {
+        return error_response(status, code, message);
+      },
+      [this](int status) { counters_.count(status); });
+  register_routes(router_, *service_, *fit_service_, counters_, &http_->stats());
+  port_ = http_->bind(options_.host, options_.port);
+  if (!http_->bound_to_loopback() && !options_.token && !options_.allow_public_without_token)
+    throw InputError("--host",
+                     options_.host + " is reachable from other machines and no token is set, so "
+                     "anyone who can reach port " + std::to_string(port_) +
+                     " could submit jobs; set a token (--token-file FILE or BRISANCE_TOKEN), "
+                     "listen on 127.0.0.1, or pass --allow-no-token (e.g. behind a proxy that "
+                     "authenticates)");
   workers_->start();
-  listener_ = std::thread([this] { http_->listen_after_bind(); });
-  // stop() is a no-op on a server that has not entered its accept loop yet; wait for it.
-  for (int i = 0; i < 5000 && !http_->is_running(); ++i)
-    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  http_->start();
   return port_;
 }
 
 void ServiceApp::stop() {
   if (stopped_ || !http_) return;
   stopped_ = true;
-  http_->stop();
-  if (listener_.joinable()) listener_.join();
+  // Fits first: their requests then answer at once and the HTTP drain below stays short.
+  if (fit_runner_) fit_runner_->stop();
+  http_->stop(0.3);
   if (workers_) workers_->shutdown(options_.shutdown_grace_s);
 }
 

@@ -4,19 +4,18 @@
 #include <memory>
 #include <optional>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "server/engine_hooks.h"
+#include "server/fit_runner.h"
+#include "server/fit_service.h"
+#include "server/http/http_server.h"
+#include "server/http/router.h"
 #include "server/instance_lock.h"
 #include "server/job_service.h"
 #include "server/routes.h"
 #include "server/store.h"
 #include "server/worker_pool.h"
-
-namespace httplib {
-class Server;
-}
 
 namespace brisance::server {
 
@@ -29,8 +28,10 @@ struct ServeOptions {
   std::int64_t max_queue = 1000;
   std::uint64_t max_particles = 5'000'000;  ///< per job, estimated at submission; 0: no cap
   std::optional<std::string> token;
-  std::size_t max_body_bytes = 1 << 20;
-  int http_threads = 8;
+  /// Serve on a non-loopback address without a token (otherwise start() refuses).
+  bool allow_public_without_token = false;
+  HttpLimits http;                 ///< body, header, timeout, connection and thread limits
+  FitLimits fits;                  ///< POST /v1/fits: rows, time, memory, concurrency
   double shutdown_grace_s = 10;    ///< SIGTERM: how long running jobs may take to finish
   int max_attempts = 3;            ///< runs interrupted by a dying process before "failed"
   double progress_save_interval_s = 1.0;
@@ -44,15 +45,16 @@ class ServiceApp {
   ServiceApp& operator=(const ServiceApp&) = delete;
 
   /// Locks the database against a second service, opens the store (migrating it), re-queues
-  /// interrupted jobs, binds, starts the workers and
-  /// the listener. Returns the bound port. Throws StoreError / std::runtime_error.
+  /// interrupted jobs, binds, starts the workers and the listener. Returns the bound port.
+  /// Throws StoreError, InputError("--host") for a public address without a token, or
+  /// std::runtime_error when it cannot listen.
   int start();
-  /// Stops accepting requests, lets running jobs finish for the grace period, re-queues the rest.
-  /// Idempotent.
+  /// Stops accepting requests (closing every connection within about 0.3 s), stops running
+  /// fits, lets running jobs finish for the grace period, re-queues the rest. Idempotent.
   void stop();
 
   int port() const { return port_; }
-  const std::vector<RouteSpec>& routes() const { return routes_; }
+  const std::vector<RouteSpec>& routes() const { return router_.routes(); }
   const RecoveryReport& recovery() const { return recovery_; }
   Store& store() { return *store_; }
 
@@ -63,11 +65,12 @@ class ServiceApp {
   std::unique_ptr<Store> store_;
   std::unique_ptr<WorkerPool> workers_;
   std::unique_ptr<JobService> service_;
-  std::unique_ptr<httplib::Server> http_;
+  std::unique_ptr<FitRunner> fit_runner_;
+  std::unique_ptr<FitService> fit_service_;
+  Router router_;
   HttpCounters counters_;
-  std::vector<RouteSpec> routes_;
+  std::unique_ptr<HttpServer> http_;
   RecoveryReport recovery_;
-  std::thread listener_;
   int port_ = -1;
   bool stopped_ = false;
 };

@@ -17,7 +17,54 @@ std::string fmt(double x, const char* f = "%.3g") {
   std::snprintf(buf, sizeof buf, f, x);
   return buf;
 }
+/// The plot's own width and height become its viewBox, so the page's CSS can scale it to the
+/// column without cutting off the right-hand (MPF) panel.
+std::string scalable_svg(const std::string& svg) {
+  const auto open = svg.find("<svg");
+  if (open == std::string::npos) return svg;
+  const auto close = svg.find('>', open);
+  if (close == std::string::npos) return svg;
+  const std::string tag = svg.substr(open, close - open);
+  if (tag.find("viewBox") != std::string::npos) return svg;
+  auto attribute = [&](const char* name) -> std::optional<double> {
+    const std::string key = std::string(" ") + name + "=\"";
+    auto at = tag.find(key);
+    if (at == std::string::npos) return std::nullopt;
+    try {
+      return std::stod(tag.substr(at + key.size()));
+    } catch (const std::exception&) {
+      return std::nullopt;
+    }
+  };
+  auto w = attribute("width"), h = attribute("height");
+  if (!w || !h || !(*w > 0) || !(*h > 0)) return svg;
+  std::string out = svg;
+  out.insert(open + 4, " viewBox=\"0 0 " + fmt(*w, "%g") + " " + fmt(*h, "%g") + "\"");
+  return out;
+}
+
 }  // namespace
+
+std::string failure_hint(const std::string& error) {
+  auto has = [&](const char* s) { return error.find(s) != std::string::npos; };
+  if (has("non-finite") || has("energy balance error"))
+    return "The run became unstable. Lower run.dt_safety (e.g. to 0.3), or check that the load "
+           "magnitudes (load.P_peak_MPa, load.strain_rate_per_s) are physical; if the load "
+           "injects energy faster than it is booked, raise run.max_energy_error.";
+  if (has("GiB") || has("memory") || has("max_particles"))
+    return "The scene is too large for this machine. Use a larger scene.particle_diameter_mm or "
+           "a smaller scene, or raise limits.memory_fraction.";
+  if (has("the service died while this job was running"))
+    return "The service stopped during this job several times (a crash, the out-of-memory "
+           "killer, or restarts). Check the service log; if it ran out of memory, use a larger "
+           "scene.particle_diameter_mm or a smaller scene.";
+  if (has("cancelled")) return "Submit the job again to run it.";
+  if (has("invalid job at")) return "Fix the named field and submit the job again.";
+  if (has("internal error"))
+    return "This is a fault in brisance, not in the job: report it with this page's status JSON "
+           "and the service log.";
+  return "";
+}
 
 std::string job_path(std::int64_t id) { return "/v1/jobs/" + std::to_string(id); }
 
@@ -119,7 +166,13 @@ std::string job_page_html(const JobStatus& st, const nlohmann::json& result,
   row("attempts", std::to_string(r.attempts));
   row("created", j["created_at"].get<std::string>());
   if (r.run_s) row("run time", fmt(*r.run_s) + " s");
-  if (r.error) row("error", *r.error);
+  if (r.state == JobState::running && j["simulated_us"].get<double>() == 0)
+    row("phase", "preparing: building the scene and finding the stable time step (minutes on "
+                 "scenes of millions of particles)");
+  if (r.error) {
+    row("reason", *r.error);
+    if (std::string hint = failure_hint(*r.error); !hint.empty()) row("what to do", hint);
+  }
   if (result.is_object() && result.contains("fragments") && result["fragments"].is_object()) {
     const auto& f = result["fragments"];
     if (f.contains("count") && f["count"].is_number()) row("fragments", f["count"].dump());
@@ -140,7 +193,7 @@ std::string job_page_html(const JobStatus& st, const nlohmann::json& result,
   }
   h << "</table>\n";
   if (plot_svg) {
-    h << "<h2>n(s) and MPF</h2>\n<div id=\"plot\">" << *plot_svg << "</div>\n";
+    h << "<h2>n(s) and MPF</h2>\n<div id=\"plot\">" << scalable_svg(*plot_svg) << "</div>\n";
   }
   h << "<p><a href=\"" << p << "\">status JSON</a>";
   if (r.state == JobState::succeeded)

@@ -23,5 +23,8 @@ nlohmann::json job_ack_json(const JobRecord& job);
 std::string job_page_html(const JobStatus& status, const nlohmann::json& result,
                           const std::optional<std::string>& plot_svg);
 std::string html_escape(const std::string& s);
+/// What a user can do about a failed or cancelled job, from its reason; "" when nothing
+/// specific is known.
+std::string failure_hint(const std::string& error);
 
 }  // namespace brisance::server

@@ -2,7 +2,9 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 # One test executable per folder under tests/. Test names containing "Slow" carry the ctest
-# label `slow` and are left out of the default run (`ctest -LE slow`).
+# label `slow` and are left out of the default run (`ctest -LE slow`). Names containing
+# "Hostile" (the service under misbehaving clients) carry the label `hostile` and stay in the
+# default run (`ctest -L hostile` runs them alone).
 function(brisance_test_dir dir)
   cmake_parse_arguments(A "" "" "DEPS" ${ARGN})
   file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.cpp)
@@ -13,8 +15,11 @@ function(brisance_test_dir dir)
   target_link_libraries(test_${dir} PRIVATE ${A_DEPS} GTest::gtest GTest::gtest_main GTest::gmock)
   target_compile_definitions(test_${dir} PRIVATE
     BRISANCE_SOURCE_DIR="${PROJECT_SOURCE_DIR}" BRISANCE_BINARY="$<TARGET_FILE:brisance>")
-  gtest_discover_tests(test_${dir} TEST_FILTER "-*Slow*" DISCOVERY_TIMEOUT 60
+  gtest_discover_tests(test_${dir} TEST_FILTER "-*Slow*:*Hostile*" DISCOVERY_TIMEOUT 60
                        PROPERTIES ENVIRONMENT "OMP_WAIT_POLICY=passive" TIMEOUT 600)
+  gtest_discover_tests(test_${dir} TEST_FILTER "*Hostile*-*Slow*" DISCOVERY_TIMEOUT 60
+                       TEST_SUFFIX ".hostile" PROPERTIES LABELS hostile
+                       ENVIRONMENT "OMP_WAIT_POLICY=passive" TIMEOUT 600)
   gtest_discover_tests(test_${dir} TEST_FILTER "*Slow*" DISCOVERY_TIMEOUT 60
                        TEST_SUFFIX ".slow" PROPERTIES LABELS slow ENVIRONMENT "OMP_WAIT_POLICY=passive" TIMEOUT 3600)
 endfunction()
@@ -29,7 +34,7 @@ brisance_test_dir(verify DEPS brisance_engine)
 brisance_test_dir(loads DEPS brisance_engine)
 brisance_test_dir(cli DEPS brisance_engine)
 brisance_test_dir(api DEPS brisance_engine)
-brisance_test_dir(server DEPS brisance_server)
+brisance_test_dir(server DEPS brisance_server PkgConfig::HTTPLIB)
 # The CLI tests drive the real binary.
 foreach(t test_cli test_server)
   if(TARGET ${t})

@@ -3,8 +3,12 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
+#include <optional>
+#include <string_view>
 
 #include "engine/apps/cli_args.h"
+#include "server/auth.h"
 #include "server/service_app.h"
 
 namespace brisance {
@@ -21,12 +25,27 @@ The job service: submit jobs with curl, watch them, query stored results (README
                        without running them, e.g. for benchmarks)
   --threads N          OpenMP threads per simulation (default 0 = OpenMP default)
   --max-queue N        queued jobs accepted before POST /v1/jobs answers 503 (default 1000)
-  --max-body BYTES     largest request body; larger ones get 413 (default 1048576)
+  --max-body BYTES     largest request body, counted while it arrives whatever the transfer
+                       encoding; larger ones get 413 (default 1048576)
   --max-particles N    refuse jobs whose scene is estimated above N particles (default
                        5000000; 0 = only the job's own limits.max_particles)
-  --token T            require 'Authorization: Bearer T' on every request
-                       (or set BRISANCE_TOKEN in the environment)
-  --http-threads N     threads answering HTTP requests (default 8)
+  --token-file FILE    require 'Authorization: Bearer TOKEN' on every request, TOKEN being
+                       the file's first line (or set BRISANCE_TOKEN_FILE, or BRISANCE_TOKEN
+                       to the token itself). Browsers log in with any user and the token as
+                       password.
+  --token T            as --token-file, with the token on the command line (visible to other
+                       users until it is parsed; prefer --token-file)
+  --allow-no-token     serve on a non-loopback --host without a token (refused otherwise)
+  --max-connections N  open client connections; beyond them 503 + Retry-After (default 256)
+  --header-timeout S   seconds a client may take to send a request's line and headers
+                       (default 10; 408 after)
+  --body-timeout S     seconds a client may take to send a request's body (default 30)
+  --idle-timeout S     seconds an idle keep-alive connection stays open (default 5)
+  --http-threads N     threads running request handlers (default 4); slow or idle clients
+                       never occupy them
+  --max-fit-rows N     rows a POST /v1/fits table may have (default 5000; 400 beyond)
+  --fit-timeout S      wall seconds a fit may run before it is stopped (default 10; 422)
+  --max-fits N         fits running at once (default 2; 503 + Retry-After beyond)
   --grace S            on SIGTERM, seconds running jobs may take to finish before they are
                        stopped and re-queued (default 10)
   --help               this text
@@ -34,11 +53,54 @@ The job service: submit jobs with curl, watch them, query stored results (README
 Prints "listening on http://HOST:PORT" once ready. A job running when the process died is
 re-queued at the next start (after 3 interrupted attempts it is marked failed).
 )";
+// Overwrites the token in the process's argument area, so /proc/PID/cmdline (ps) no longer
+// shows it once parsed. `arg` is "--token=T" or, after "--token", "T" itself.
+void hide_option_value(char* arg, std::string_view option) {
+  std::string_view a(arg);
+  char* value = arg;
+  if (a.size() > option.size() && a.substr(0, option.size()) == option && a[option.size()] == '=')
+    value = arg + option.size() + 1;
+  std::memset(value, 'x', std::strlen(value));
+}
+
+// The token from, in this order: --token-file, --token, BRISANCE_TOKEN_FILE, BRISANCE_TOKEN.
+std::optional<std::string> service_token(const std::optional<std::string>& arg,
+                                         const std::optional<std::string>& file) {
+  BRISANCE_VERIFY(!(arg && file), "--token", "give either --token or --token-file, not both");
+  std::optional<std::string> path = file;
+  const char* option = "--token-file";
+  if (!path && !arg) {
+    if (const char* f = std::getenv("BRISANCE_TOKEN_FILE"); f && *f) {
+      path = f;
+      option = "BRISANCE_TOKEN_FILE";
+    }
+  }
+  if (path) {
+    try {
+      std::string token = server::read_token_file(*path);
+      if (server::readable_by_others(*path))
+        std::fprintf(stderr, "brisance serve: warning: the token file %s is readable by other "
+                             "users (chmod 600 it)\n", path->c_str());
+      return token;
+    } catch (const std::runtime_error& e) {
+      throw InputError(option, e.what());
+    }
+  }
+  if (arg) {
+    std::fprintf(stderr, "brisance serve: warning: --token puts the token on the command line, "
+                         "where other users may see it while the service starts; prefer "
+                         "--token-file\n");
+    return arg;
+  }
+  if (const char* t = std::getenv("BRISANCE_TOKEN"); t && *t) return std::string(t);
+  return std::nullopt;
+}
+
 }  // namespace
 
 int cmd_serve(int argc, char** argv) {
   server::ServeOptions o;
-  if (const char* t = std::getenv("BRISANCE_TOKEN"); t && *t) o.token = t;
+  std::optional<std::string> token_arg, token_file;
   bool have_db = false;
   for (int i = 1; i < argc; ++i) {
     std::string v;
@@ -61,15 +123,35 @@ int cmd_serve(int argc, char** argv) {
     } else if (cli::option_value(argc, argv, i, "--max-queue", v)) {
       o.max_queue = cli::parse_int("--max-queue", v, 1, 10'000'000);
     } else if (cli::option_value(argc, argv, i, "--max-body", v)) {
-      o.max_body_bytes = static_cast<std::size_t>(cli::parse_int("--max-body", v, 1024, 1L << 30));
+      o.http.max_body_bytes = static_cast<std::size_t>(cli::parse_int("--max-body", v, 1024, 1L << 30));
     } else if (cli::option_value(argc, argv, i, "--max-particles", v)) {
       o.max_particles = static_cast<std::uint64_t>(
           cli::parse_int("--max-particles", v, 0, 4'000'000'000'000'000'000L));
     } else if (cli::option_value(argc, argv, i, "--token", v)) {
       BRISANCE_VERIFY(!v.empty(), "--token", "must not be empty");
-      o.token = v;
+      token_arg = v;
+      hide_option_value(argv[i], "--token");
+    } else if (cli::option_value(argc, argv, i, "--token-file", v)) {
+      BRISANCE_VERIFY(!v.empty(), "--token-file", "needs a file name");
+      token_file = v;
+    } else if (std::string_view(argv[i]) == "--allow-no-token") {
+      o.allow_public_without_token = true;
+    } else if (cli::option_value(argc, argv, i, "--max-connections", v)) {
+      o.http.max_connections = static_cast<int>(cli::parse_int("--max-connections", v, 1, 100000));
+    } else if (cli::option_value(argc, argv, i, "--header-timeout", v)) {
+      o.http.header_timeout_s = static_cast<double>(cli::parse_int("--header-timeout", v, 1, 3600));
+    } else if (cli::option_value(argc, argv, i, "--body-timeout", v)) {
+      o.http.body_timeout_s = static_cast<double>(cli::parse_int("--body-timeout", v, 1, 86400));
+    } else if (cli::option_value(argc, argv, i, "--idle-timeout", v)) {
+      o.http.idle_timeout_s = static_cast<double>(cli::parse_int("--idle-timeout", v, 1, 3600));
     } else if (cli::option_value(argc, argv, i, "--http-threads", v)) {
-      o.http_threads = static_cast<int>(cli::parse_int("--http-threads", v, 1, 1024));
+      o.http.handler_threads = static_cast<int>(cli::parse_int("--http-threads", v, 1, 1024));
+    } else if (cli::option_value(argc, argv, i, "--max-fit-rows", v)) {
+      o.fits.max_rows = static_cast<std::size_t>(cli::parse_int("--max-fit-rows", v, 10, 10'000'000));
+    } else if (cli::option_value(argc, argv, i, "--fit-timeout", v)) {
+      o.fits.timeout_s = static_cast<double>(cli::parse_int("--fit-timeout", v, 1, 86400));
+    } else if (cli::option_value(argc, argv, i, "--max-fits", v)) {
+      o.fits.max_concurrent = static_cast<int>(cli::parse_int("--max-fits", v, 1, 64));
     } else if (cli::option_value(argc, argv, i, "--grace", v)) {
       o.shutdown_grace_s = static_cast<double>(cli::parse_int("--grace", v, 0, 86400));
     } else {
@@ -77,8 +159,11 @@ int cmd_serve(int argc, char** argv) {
     }
   }
   BRISANCE_VERIFY(have_db, "--db", "is required: the SQLite file that holds jobs and results");
+  o.token = service_token(token_arg, token_file);
   try {
     return server::run_service(o);
+  } catch (const InputError&) {
+    throw;
   } catch (const server::StoreError& e) {
     throw InputError("--db", e.what());
   } catch (const std::runtime_error& e) {
