@@ -38,6 +38,7 @@ EngineHooks engine_hooks() {
   h.estimate_particles = [](const nlohmann::json& job) {
     return estimate_scene(job.at("scene")).particles;
   };
+  h.estimate_work = [](const nlohmann::json& job) { return estimate_work(job); };
   h.plot_svg = [](const nlohmann::json& result) { return analysis::plot_svg(result); };
   return h;
 }

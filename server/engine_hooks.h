@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "engine/api/run_job.h"
+#include "engine/api/work_estimate.h"
 
 namespace brisance::server {
 
@@ -26,6 +27,8 @@ struct EngineHooks {
   std::function<nlohmann::json(const nlohmann::json& n_s, const nlohmann::json& options)> fit_ns;
   /// Particles the validated job's scene would hold, estimated without building it.
   std::function<std::uint64_t(const nlohmann::json& job)> estimate_particles;
+  /// Particles, memory and particle-steps of the validated job (engine/api/work_estimate.h).
+  std::function<WorkEstimate(const nlohmann::json& job)> estimate_work;
   /// SVG of n(s) and MPF for a result document.
   std::function<std::string(const nlohmann::json& result)> plot_svg;
 };

@@ -85,6 +85,7 @@ Submission JobService::submit(const std::string& body,
                          " (--max-particles); use larger particles or a smaller scene",
                      "/scene/particle_diameter_mm");
   }
+  check_budget(valid);
   NewJob row;
   row.name = valid.value("name", "unnamed");
   row.spec_json = valid.dump();
@@ -98,10 +99,13 @@ Submission JobService::submit(const std::string& body,
 
   InsertOutcome out = store_.insert_job(row, limits_.max_queue);
   switch (out.kind) {
-    case InsertOutcome::Kind::queue_full:
-      throw ApiError(503, "queue_full",
-                     "the queue holds " + std::to_string(limits_.max_queue) +
-                         " jobs already (--max-queue); retry later");
+    case InsertOutcome::Kind::queue_full: {
+      ApiError full(503, "queue_full",
+                    "the queue holds " + std::to_string(limits_.max_queue) +
+                        " jobs already (--max-queue); retry later");
+      full.set_retry_after_s(30);
+      throw full;
+    }
     case InsertOutcome::Kind::key_conflict:
       throw ApiError(409, "idempotency_conflict",
                      "Idempotency-Key was used for job " + std::to_string(out.id) +
@@ -114,6 +118,47 @@ Submission JobService::submit(const std::string& body,
   auto rec = store_.find_job(out.id);
   if (!rec) throw ApiError(500, "internal", "job " + std::to_string(out.id) + " vanished");
   return {*rec, out.kind == InsertOutcome::Kind::created};
+}
+
+void JobService::check_budget(const nlohmann::json& job) {
+  const int replicas = job.value("replicas", 1);
+  if (limits_.max_replicas > 0 && replicas > limits_.max_replicas)
+    throw ApiError(400, "too_many_replicas",
+                   "replicas = " + std::to_string(replicas) + " is above this service's limit of " +
+                       std::to_string(limits_.max_replicas) +
+                       " (--max-replicas); submit several jobs with different seeds instead",
+                   "/replicas");
+  if (!engine_.estimate_work || (limits_.max_particle_steps <= 0 && limits_.max_job_memory_bytes <= 0))
+    return;
+  WorkEstimate w;
+  try {
+    w = engine_.estimate_work(job);
+  } catch (const InputError& e) {
+    throw ApiError(400, "invalid_job", e.what(), e.pointer());
+  }
+  auto sci = [](double x) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.3g", x);
+    return std::string(buf);
+  };
+  if (limits_.max_job_memory_bytes > 0 && w.memory_bytes > limits_.max_job_memory_bytes)
+    throw ApiError(400, "too_much_memory",
+                   "the run would need about " + sci(w.memory_bytes / (1 << 20)) + " MiB (" +
+                       std::to_string(w.particles) + " particles, " + std::to_string(w.beams) +
+                       " beams), above this service's limit of " +
+                       sci(limits_.max_job_memory_bytes / (1 << 20)) +
+                       " MiB per job (--max-job-memory); use larger particles or a smaller scene",
+                   "/scene/particle_diameter_mm");
+  if (limits_.max_particle_steps > 0 && w.particle_steps > limits_.max_particle_steps)
+    throw ApiError(400, "too_much_work",
+                   "the job would take about " + sci(w.particle_steps) + " particle-steps (" +
+                       std::to_string(w.particles) + " particles × " + sci(w.steps) +
+                       " steps of dt = " + sci(w.dt_s) + " s × " + std::to_string(w.replicas) +
+                       " replica" + (w.replicas == 1 ? "" : "s") +
+                       "), above this service's budget of " + sci(limits_.max_particle_steps) +
+                       " per job (--max-particle-steps); shorten run.t_end_us, use larger "
+                       "particles or a smaller scene, or fewer replicas",
+                   "/run/t_end_us");
 }
 
 JobStatus JobService::status(std::int64_t id) {

@@ -21,6 +21,10 @@ struct ServiceLimits {
   /// Scenes estimated above this many particles are refused at submission (0: no limit
   /// beyond the job's own limits.max_particles).
   std::uint64_t max_particles = 0;
+  /// The per-job budget, checked at submission against engine/api/work_estimate.h (0: none).
+  double max_particle_steps = 0;  ///< particles × time steps × replicas
+  double max_job_memory_bytes = 0;  ///< peak of one replica
+  int max_replicas = 0;
   int max_list_limit = 1000;
 };
 
@@ -62,6 +66,9 @@ class JobService {
   nlohmann::json health();
 
  private:
+  /// 400 when the job is beyond the per-job budget in ServiceLimits.
+  void check_budget(const nlohmann::json& job);
+
   Store& store_;
   WorkerPool& workers_;
   EngineHooks engine_;

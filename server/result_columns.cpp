@@ -44,6 +44,18 @@ ResultColumns extract_result_columns(const nlohmann::json& r) {
   c.particle_steps_per_s = number_at(r, "/timing/particle_steps_per_s");
   c.steps = integer_at(r, "/timing/steps");
   c.particle_steps = number_at(r, "/timing/particle_steps");
+  // Exact from the replicas' own counts; the rate × wall time product is only close.
+  if (!c.particle_steps && r.contains("replicas") && r["replicas"].is_array() &&
+      !r["replicas"].empty()) {
+    double sum = 0;
+    bool complete = true;
+    for (const auto& rep : r["replicas"]) {
+      auto n = number_at(rep, "/particles"), k = number_at(rep, "/steps");
+      if (!n || !k) complete = false;
+      else sum += *n * *k;
+    }
+    if (complete) c.particle_steps = sum;
+  }
   if (!c.particle_steps && c.particle_steps_per_s && c.wall_s)
     c.particle_steps = *c.particle_steps_per_s * *c.wall_s;
   return c;

@@ -1,11 +1,13 @@
 #include "server/service_app.h"
 
+#include <algorithm>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
 #include <stdexcept>
 
 #include <pthread.h>
+#include <unistd.h>
 
 #include "engine/common/error.h"
 
@@ -26,8 +28,19 @@ int ServiceApp::start() {
   wo.threads_per_job = options_.threads_per_job;
   wo.progress_save_interval_s = options_.progress_save_interval_s;
   workers_ = std::make_unique<WorkerPool>(*store_, engine_.run, wo);
-  service_ = std::make_unique<JobService>(*store_, *workers_, engine_,
-                                          ServiceLimits{options_.max_queue, options_.max_particles});
+  ServiceLimits limits;
+  limits.max_queue = options_.max_queue;
+  limits.max_particles = options_.max_particles;
+  limits.max_particle_steps = options_.max_particle_steps;
+  limits.max_replicas = options_.max_replicas;
+  limits.max_job_memory_bytes = options_.max_job_memory_bytes;
+  if (limits.max_job_memory_bytes <= 0) {
+    const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGE_SIZE);
+    if (pages > 0 && page > 0)
+      limits.max_job_memory_bytes =
+          0.8 * static_cast<double>(pages) * static_cast<double>(page) / std::max(1, options_.workers);
+  }
+  service_ = std::make_unique<JobService>(*store_, *workers_, engine_, limits);
 
   fit_runner_ = std::make_unique<FitRunner>(options_.fits);
   fit_service_ = std::make_unique<FitService>(engine_, *fit_runner_);

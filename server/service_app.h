@@ -27,6 +27,11 @@ struct ServeOptions {
   int threads_per_job = 0;
   std::int64_t max_queue = 1000;
   std::uint64_t max_particles = 5'000'000;  ///< per job, estimated at submission; 0: no cap
+  /// The per-job budget, estimated at submission (engine/api/work_estimate.h); 0: no cap.
+  double max_particle_steps = 1e12;  ///< particles × time steps × replicas
+  /// Peak memory of one job; 0: 80 % of physical RAM shared by the workers.
+  double max_job_memory_bytes = 0;
+  int max_replicas = 32;
   std::optional<std::string> token;
   /// Serve on a non-loopback address without a token (otherwise start() refuses).
   bool allow_public_without_token = false;

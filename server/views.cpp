@@ -25,21 +25,25 @@ std::string scalable_svg(const std::string& svg) {
   const auto close = svg.find('>', open);
   if (close == std::string::npos) return svg;
   const std::string tag = svg.substr(open, close - open);
-  if (tag.find("viewBox") != std::string::npos) return svg;
+  if (tag.find("viewBox") != std::string::npos) return svg.substr(open);
   auto attribute = [&](const char* name) -> std::optional<double> {
-    const std::string key = std::string(" ") + name + "=\"";
-    auto at = tag.find(key);
-    if (at == std::string::npos) return std::nullopt;
-    try {
-      return std::stod(tag.substr(at + key.size()));
-    } catch (const std::exception&) {
-      return std::nullopt;
+    for (const char* quote : {"\"", "'"}) {
+      const std::string key = std::string(" ") + name + "=" + quote;
+      auto at = tag.find(key);
+      if (at == std::string::npos) continue;
+      try {
+        return std::stod(tag.substr(at + key.size()));
+      } catch (const std::exception&) {
+        return std::nullopt;
+      }
     }
+    return std::nullopt;
   };
+  // Inline in HTML the XML prolog before <svg has no meaning; the element alone is embedded.
+  std::string out = svg.substr(open);
   auto w = attribute("width"), h = attribute("height");
-  if (!w || !h || !(*w > 0) || !(*h > 0)) return svg;
-  std::string out = svg;
-  out.insert(open + 4, " viewBox=\"0 0 " + fmt(*w, "%g") + " " + fmt(*h, "%g") + "\"");
+  if (!w || !h || !(*w > 0) || !(*h > 0)) return out;
+  out.insert(4, " viewBox=\"0 0 " + fmt(*w, "%g") + " " + fmt(*h, "%g") + "\"");
   return out;
 }
 

@@ -15,6 +15,7 @@
 #include "engine/api/load_factory.h"
 #include "engine/api/rank_split.h"
 #include "engine/api/state_hash.h"
+#include "engine/api/work_estimate.h"
 #include "engine/common/version.h"
 #include "engine/io/job_schema.h"
 #include "engine/io/vtk_writer.h"
@@ -44,19 +45,6 @@ double physical_memory_bytes() {
   return pages > 0 && page > 0 ? static_cast<double>(pages) * page : 0.0;
 }
 
-/// Peak bytes of a run: particle arrays, beams and the kernel's adjacency (no per-beam
-/// results), contacts' lists, and the scene builder's temporaries (about one more particle set).
-/// Contacts: ~170 B per candidate particle (pair entries with their joining beam, cell-ordered
-/// coordinate copies), 48 B of dissipative load sums and 8 B per grid cell, counted as if every
-/// particle were a candidate.
-double estimate_bytes(const SceneEstimate& e) {
-  constexpr double kContactBytesPerParticle = 170 + 48 + 8;
-  const double per_particle = 2.0 * ParticleStore::bytes_per_particle() +
-                              Adjacency::bytes_per_particle() + kContactBytesPerParticle;
-  const double per_beam = BeamStore::bytes_per_beam() + Adjacency::max_bytes_per_beam();
-  return per_particle * e.particles + per_beam * e.beams;
-}
-
 void check_memory(const json& job) {
   const SceneEstimate e = estimate_scene(job["scene"]);
   const auto max_particles = job["limits"]["max_particles"].get<std::uint64_t>();
@@ -66,7 +54,7 @@ void check_memory(const json& job) {
       << max_particles << "; use larger particles or a smaller scene";
     throw InputError("/scene/particle_diameter_mm", m.str());
   }
-  const double need = estimate_bytes(e);
+  const double need = estimate_run_bytes(e);
   const double limit = job["limits"]["memory_fraction"].get<double>() * physical_memory_bytes();
   if (limit > 0 && need > limit) {
     std::ostringstream m;

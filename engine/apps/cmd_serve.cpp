@@ -29,6 +29,12 @@ The job service: submit jobs with curl, watch them, query stored results (README
                        encoding; larger ones get 413 (default 1048576)
   --max-particles N    refuse jobs whose scene is estimated above N particles (default
                        5000000; 0 = only the job's own limits.max_particles)
+  --max-particle-steps N  refuse jobs estimated above N particle-steps (particles × time
+                       steps × replicas; default 1e12, about 3 h at 1e8 particle-steps/s;
+                       0 = no cap)
+  --max-job-memory MIB refuse jobs whose run is estimated above MIB mebibytes (default 0 =
+                       80 % of RAM divided by --workers)
+  --max-replicas N     refuse jobs with more replicas (default 32)
   --token-file FILE    require 'Authorization: Bearer TOKEN' on every request, TOKEN being
                        the file's first line (or set BRISANCE_TOKEN_FILE, or BRISANCE_TOKEN
                        to the token itself). Browsers log in with any user and the token as
@@ -53,6 +59,16 @@ The job service: submit jobs with curl, watch them, query stored results (README
 Prints "listening on http://HOST:PORT" once ready. A job running when the process died is
 re-queued at the next start (after 3 interrupted attempts it is marked failed).
 )";
+// A count that may be written 1e12 (particle-steps are too many digits to type).
+double parse_amount(const char* option, const std::string& text, double lo, double hi) {
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  if (text.empty() || *end != '\0' || !(v >= lo && v <= hi))
+    throw InputError(option, "\"" + text + "\" is not allowed; expected a number from " +
+                                 std::to_string(static_cast<long long>(lo)) + " to 1e18, e.g. 1e12");
+  return v;
+}
+
 // Overwrites the token in the process's argument area, so /proc/PID/cmdline (ps) no longer
 // shows it once parsed. `arg` is "--token=T" or, after "--token", "T" itself.
 void hide_option_value(char* arg, std::string_view option) {
@@ -127,6 +143,13 @@ int cmd_serve(int argc, char** argv) {
     } else if (cli::option_value(argc, argv, i, "--max-particles", v)) {
       o.max_particles = static_cast<std::uint64_t>(
           cli::parse_int("--max-particles", v, 0, 4'000'000'000'000'000'000L));
+    } else if (cli::option_value(argc, argv, i, "--max-particle-steps", v)) {
+      o.max_particle_steps = parse_amount("--max-particle-steps", v, 0, 1e18);
+    } else if (cli::option_value(argc, argv, i, "--max-job-memory", v)) {
+      o.max_job_memory_bytes =
+          static_cast<double>(cli::parse_int("--max-job-memory", v, 0, 1L << 30)) * (1 << 20);
+    } else if (cli::option_value(argc, argv, i, "--max-replicas", v)) {
+      o.max_replicas = static_cast<int>(cli::parse_int("--max-replicas", v, 1, 100));
     } else if (cli::option_value(argc, argv, i, "--token", v)) {
       BRISANCE_VERIFY(!v.empty(), "--token", "must not be empty");
       token_arg = v;

@@ -178,12 +178,20 @@ std::string format_number(double v) {
 }
 
 std::string range_text(const json& s) {
+  // When a field has both an exclusive and an inclusive bound on one side, the stricter one
+  // is the rule to state.
+  auto stricter = [&](const char* exclusive, const char* inclusive, bool lower) {
+    if (!s.contains(exclusive)) return false;
+    if (!s.contains(inclusive)) return true;
+    const double e = s[exclusive].get<double>(), i = s[inclusive].get<double>();
+    return lower ? e >= i : e <= i;
+  };
   std::vector<std::string> parts;
-  if (s.contains("exclusiveMinimum"))
+  if (stricter("exclusiveMinimum", "minimum", true))
     parts.push_back("> " + format_number(s["exclusiveMinimum"].get<double>()));
   else if (s.contains("minimum"))
     parts.push_back(">= " + format_number(s["minimum"].get<double>()));
-  if (s.contains("exclusiveMaximum"))
+  if (stricter("exclusiveMaximum", "maximum", false))
     parts.push_back("< " + format_number(s["exclusiveMaximum"].get<double>()));
   else if (s.contains("maximum"))
     parts.push_back("<= " + format_number(s["maximum"].get<double>()));
@@ -353,6 +361,16 @@ std::size_t edit_distance(const std::string& a, const std::string& b) {
   if (value->is_number() && !range_ok(value->get<double>(), *schema)) {
     throw InputError(pointer, name + " = " + value->dump() + " is out of range; allowed: " +
                                   allowed_text(*schema, unit_of(tokens)));
+  }
+  if (value->is_string() && schema->contains("maxLength")) {
+    // Characters as JSON Schema counts them: code points, not bytes.
+    std::size_t n = 0;
+    for (unsigned char c : value->get_ref<const std::string&>()) n += (c & 0xc0) != 0x80;
+    const auto limit = (*schema)["maxLength"].get<std::size_t>();
+    if (n > limit)
+      throw InputError(pointer, name + " is " + std::to_string(n) + " characters long (" +
+                                    value_text(*value) + "); allowed: at most " +
+                                    std::to_string(limit) + " characters");
   }
   if (value->is_array()) {
     std::size_t n = value->size();

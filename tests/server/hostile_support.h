@@ -42,7 +42,7 @@ inline TimedResponse timed_request(int port, const std::string& method, const st
   RawClient c(port);
   if (c.connected() &&
       c.send(raw_request(method, target, headers + "Connection: close\r\n", body), timeout_s)) {
-    if (auto r = c.read_response(timeout_s)) {
+    if (auto r = c.read_response(timeout_s, method != "HEAD")) {
       t.status = r->status;
       t.response = std::move(*r);
     }

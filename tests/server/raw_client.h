@@ -84,8 +84,9 @@ class RawClient {
   }
 
   /// One response: the status line, headers and a Content-Length body (1xx answers count as
-  /// responses). nullopt when none arrives in time or the connection ends first.
-  std::optional<RawResponse> read_response(double timeout_s) {
+  /// responses; `with_body` false for the answer to HEAD). nullopt when none arrives in time or
+  /// the connection ends first.
+  std::optional<RawResponse> read_response(double timeout_s, bool with_body = true) {
     const auto end = deadline(timeout_s);
     for (;;) {
       auto head_end = pending_.find("\r\n\r\n");
@@ -95,7 +96,7 @@ class RawClient {
         if (r.head.rfind("HTTP/1.", 0) != 0 || r.head.size() < 12) return std::nullopt;
         r.status = std::atoi(r.head.c_str() + 9);
         std::size_t length = 0;
-        if (auto cl = r.header("Content-Length"); !cl.empty()) length = std::stoul(cl);
+        if (auto cl = r.header("Content-Length"); !cl.empty() && with_body) length = std::stoul(cl);
         while (pending_.size() < head_end + 4 + length)
           if (!fill(end)) return std::nullopt;
         r.body = pending_.substr(head_end + 4, length);

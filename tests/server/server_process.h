@@ -54,7 +54,7 @@ class ServerProcess {
       return;
     }
     // Wait (bounded) for the line that names the port.
-    std::regex listening(R"(listening on http://127\.0\.0\.1:(\d+))");
+    std::regex listening(R"(listening on http://[^ /]+:(\d+))");
     auto end = std::chrono::steady_clock::now() + std::chrono::seconds(60);
     while (std::chrono::steady_clock::now() < end && port_ == 0 && alive()) {
       std::ifstream in(log_path);
