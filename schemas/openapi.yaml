@@ -6,13 +6,20 @@ info:
     Submit beam-lattice DEM jobs (schemas/job.schema.json), watch them, fetch their results
     (schemas/result.schema.json) and query stored fit parameters. Started with
     `brisance serve --db FILE`. Lengths in mm, times in µs, pressures in MPa.
-    When the service runs with --token, every request needs `Authorization: Bearer <token>`.
-    Every error answers with the Error object below.
+    When the service runs with a token (--token-file), every request needs
+    `Authorization: Bearer <token>` (or HTTP Basic with the token as password, for browsers).
+    Every error answers with the Error object below. Besides the answers listed per route, any
+    request may get 400 (malformed HTTP), 405 with Allow (known path, other method), 408 (headers
+    or body slower than --header-timeout / --body-timeout), 413 (body over --max-body, counted
+    as it arrives), 431 (headers over 16 KiB) or 503 with Retry-After (--max-connections open,
+    or every handler busy). HEAD is answered for every GET route. docs/service.md lists the
+    limits.
 servers:
   - url: http://127.0.0.1:8080
 security:
   - {}
   - bearer: []
+  - basic: []
 paths:
   /healthz:
     get:
@@ -36,7 +43,11 @@ paths:
       description: |
         brisance_jobs{state}, brisance_queue_length, brisance_queue_capacity,
         brisance_workers_busy, brisance_job_run_seconds_total, brisance_particle_steps_total,
-        brisance_results_total, brisance_http_responses_total{class}.
+        brisance_results_total, brisance_http_responses_total{class},
+        brisance_http_connections_open, brisance_http_connections_total,
+        brisance_http_connections_refused_total, brisance_http_header_timeouts_total,
+        brisance_http_body_timeouts_total, brisance_http_bodies_too_large_total,
+        brisance_http_malformed_requests_total, brisance_http_busy_total.
       responses:
         '200':
           description: Prometheus text exposition format 0.0.4.
@@ -53,7 +64,7 @@ paths:
           schema: {type: string, minLength: 1, maxLength: 200}
       requestBody:
         required: true
-        description: A job document (schemas/job.schema.json); unknown fields are errors. Bodies over --max-body (default 1 MiB) get 413.
+        description: A job document (schemas/job.schema.json) as strict JSON (valid UTF-8, no duplicate keys, numbers within a double); unknown fields are errors. Bodies over --max-body (default 1 MiB) get 413. Jobs beyond the per-job budget (--max-particles, --max-particle-steps, --max-job-memory, --max-replicas) get 400 with the estimate.
         content:
           application/json:
             schema: {type: object}
@@ -74,6 +85,7 @@ paths:
         '401': {$ref: '#/components/responses/Error'}
         '409': {$ref: '#/components/responses/Error'}
         '413': {$ref: '#/components/responses/Error'}
+        '415': {$ref: '#/components/responses/Error'}
         '503': {$ref: '#/components/responses/Error'}
     get:
       summary: List jobs, oldest first, a page at a time
@@ -211,7 +223,7 @@ paths:
   /v1/fits:
     post:
       summary: Fit uploaded data now (not queued)
-      description: A sieving table (text/csv, columns mesh_mm,mpf_percent) or an n(s) table (application/json {"n_s":[[s,n],...]}).
+      description: A sieving table (text/csv, columns mesh_mm,mpf_percent) or an n(s) table (application/json {"n_s":[[s,n],...]}), at most --max-fit-rows rows (400 too_many_rows). Each fit runs in a child process, at most --max-fits at once (503 + Retry-After beyond).
       parameters:
         - {name: kind, in: query, description: Overrides the Content-Type guess., schema: {type: string, enum: [sieve, ns]}}
         - {name: fine, in: query, description: 'Fine region window LO:HI (mm; in s for n(s) input).', schema: {type: string, example: '0.04:0.5'}}
@@ -234,9 +246,17 @@ paths:
             application/json:
               schema: {type: object}
         '400': {$ref: '#/components/responses/Error'}
+        '415': {$ref: '#/components/responses/Error'}
+        '422':
+          description: The fit ran longer than --fit-timeout (fit_too_long) or needed more memory than allowed (fit_too_large).
+          content:
+            application/json:
+              schema: {$ref: '#/components/schemas/Error'}
+        '503': {$ref: '#/components/responses/Error'}
 components:
   securitySchemes:
     bearer: {type: http, scheme: bearer}
+    basic: {type: http, scheme: basic, description: 'any user name, the token as password'}
   parameters:
     id:
       name: id
