@@ -5,6 +5,7 @@
 
 #include "engine/common/error.h"
 #include "server/api_error.h"
+#include "server/http/http_message.h"
 #include "server/json_body.h"
 
 namespace brisance::server {
@@ -30,15 +31,6 @@ std::pair<double, double> parse_window(const std::string& key, const std::string
   if (!(lo < hi))
     throw ApiError(400, "invalid_parameter", key + "='" + v + "' needs LO < HI", key);
   return {lo, hi};
-}
-
-/// "text/csv; charset=utf-8" → "text/csv".
-std::string media_type(const std::string& content_type) {
-  std::string t = content_type.substr(0, content_type.find(';'));
-  while (!t.empty() && t.back() == ' ') t.pop_back();
-  while (!t.empty() && t.front() == ' ') t.erase(t.begin());
-  for (auto& c : t) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return t;
 }
 
 std::size_t data_rows(const std::string& csv) {

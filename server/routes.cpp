@@ -59,16 +59,6 @@ bool wants_html(const HttpRequest& req) {
   return html != std::string::npos && (json == std::string::npos || html < json);
 }
 
-/// "application/json; charset=utf-8" → "application/json".
-std::string media_type(const HttpRequest& req) {
-  std::string t = req.header("Content-Type");
-  t = t.substr(0, t.find(';'));
-  while (!t.empty() && t.back() == ' ') t.pop_back();
-  while (!t.empty() && t.front() == ' ') t.erase(t.begin());
-  for (auto& c : t) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return t;
-}
-
 int int_param(const Params& params, const char* key, int fallback, long lo, long hi) {
   auto it = params.find(key);
   if (it == params.end()) return fallback;
@@ -173,7 +163,7 @@ void register_routes(Router& router, JobService& service, FitService& fits,
   });
 
   add("POST", "/v1/jobs", [&](const HttpRequest& req, HttpResponse& res) {
-    const std::string type = media_type(req);
+    const std::string type = media_type(req.header("Content-Type"));
     if (!type.empty() && type != "application/json")
       throw ApiError(415, "unsupported_media_type",
                      "Content-Type '" + req.header("Content-Type").substr(0, 100) +

@@ -20,6 +20,18 @@ inline bool iequals(std::string_view a, std::string_view b) {
   return true;
 }
 
+/// The media type of a Content-Type value, lower case, without parameters:
+/// "Application/JSON; charset=utf-8" → "application/json".
+inline std::string media_type(std::string_view content_type) {
+  std::string t(content_type.substr(0, content_type.find(';')));
+  while (!t.empty() && (t.back() == ' ' || t.back() == '\t')) t.pop_back();
+  std::size_t start = t.find_first_not_of(" \t");
+  t = start == std::string::npos ? std::string() : t.substr(start);
+  for (auto& c : t)
+    if (c >= 'A' && c <= 'Z') c = static_cast<char>(c - 'A' + 'a');
+  return t;
+}
+
 using HeaderList = std::vector<std::pair<std::string, std::string>>;
 
 struct HttpRequest {

@@ -46,6 +46,12 @@ std::string seconds_text(double s) {
 constexpr double kDrainSeconds = 1.0;
 constexpr std::size_t kDrainBytes = 8 << 20;
 constexpr std::size_t kReadChunk = 16 << 10;
+// Connections beyond --max-connections that may still ask GET /healthz (anything else gets a
+// 503), so a crowd of slow clients never blinds the liveness probe; beyond these, closed at once.
+constexpr int kOverflowConnections = 32;
+constexpr double kOverflowHeaderSeconds = 2;
+
+enum class SessionKind { counted, overflow };
 
 class Session;
 
@@ -59,6 +65,7 @@ struct HttpServer::Impl {
   HttpTransportStats stats;
   std::atomic<bool> stopping{false};
   std::atomic<int> pending{0};  // requests handed to the pool, not yet answered by it
+  std::atomic<int> overflow_open{0};
   bool loopback = false;
   bool started = false;
   bool stopped = false;
@@ -82,9 +89,9 @@ namespace {
 
 class Session : public std::enable_shared_from_this<Session> {
  public:
-  Session(HttpServer::Impl& srv, tcp::socket socket, bool counted)
+  Session(HttpServer::Impl& srv, tcp::socket socket, SessionKind kind)
       : srv_(srv), stream_(std::move(socket)), deadline_(stream_.get_executor()),
-        buffer_(srv.limits.max_header_bytes + kReadChunk), counted_(counted) {
+        buffer_(srv.limits.max_header_bytes + kReadChunk), kind_(kind) {
     beast::error_code ec;
     auto ep = stream_.remote_endpoint(ec);
     if (!ec) remote_ = ep.address().to_string();
@@ -95,28 +102,20 @@ class Session : public std::enable_shared_from_this<Session> {
       std::lock_guard lock(srv_.sessions_mutex);
       srv_.sessions.erase(this);
     }
-    if (counted_) srv_.stats.open_connections--;
+    if (kind_ == SessionKind::counted) srv_.stats.open_connections--;
+    else srv_.overflow_open--;
   }
 
+  /// A counted connection reads requests under the full limits; an overflow connection (over
+  /// --max-connections) gets a short header deadline, no body, and only GET /healthz.
   void start() {
     {
       std::lock_guard lock(srv_.sessions_mutex);
       srv_.sessions.emplace(this, weak_from_this());
     }
-    read_header(srv_.limits.header_timeout_s);
-  }
-
-  /// Over the connection limit: answer 503 and close.
-  void refuse_connection() {
-    {
-      std::lock_guard lock(srv_.sessions_mutex);
-      srv_.sessions.emplace(this, weak_from_this());
-    }
-    HttpResponse r = srv_.error(503, "too_many_connections",
-                                "the service has " + std::to_string(srv_.limits.max_connections) +
-                                    " open connections (--max-connections); retry shortly");
-    r.set_header("Retry-After", "1");
-    refuse(std::move(r));
+    read_header(kind_ == SessionKind::counted
+                    ? srv_.limits.header_timeout_s
+                    : std::min(srv_.limits.header_timeout_s, kOverflowHeaderSeconds));
   }
 
   /// Runs on the session's strand (posted by HttpServer::stop).
@@ -177,7 +176,7 @@ class Session : public std::enable_shared_from_this<Session> {
     if (srv_.stopping) return close();
     parser_.emplace();
     parser_->header_limit(static_cast<std::uint32_t>(srv_.limits.max_header_bytes));
-    parser_->body_limit(srv_.limits.max_body_bytes);
+    parser_->body_limit(kind_ == SessionKind::counted ? srv_.limits.max_body_bytes : 0);
     expires_after(timeout_s);
     http::async_read_header(stream_, buffer_, *parser_,
                             [self = shared_from_this()](beast::error_code ec, std::size_t) {
@@ -189,6 +188,19 @@ class Session : public std::enable_shared_from_this<Session> {
     if (ec) return on_read_error(ec, "the request line and headers",
                                  srv_.limits.header_timeout_s, "--header-timeout");
     auto& req = parser_->get();
+    if (kind_ == SessionKind::overflow) {
+      const auto target = req.target();
+      const bool probe = (req.method() == http::verb::get || req.method() == http::verb::head) &&
+                         target.substr(0, target.find('?')) == "/healthz";
+      if (!probe) {
+        srv_.stats.connections_refused++;
+        HttpResponse r = srv_.error(503, "too_many_connections",
+                                    "the service has " + std::to_string(srv_.limits.max_connections) +
+                                        " open connections (--max-connections); retry shortly");
+        r.set_header("Retry-After", "1");
+        return refuse(std::move(r));
+      }
+    }
     if (req.count(http::field::transfer_encoding) && !parser_->chunked())
       return refuse_request(501, "not_implemented",
                             "Transfer-Encoding '" + std::string(req[http::field::transfer_encoding]) +
@@ -267,7 +279,8 @@ class Session : public std::enable_shared_from_this<Session> {
     r.body = std::move(msg.body());
     r.remote = remote_;
     version_ = msg.version();
-    keep_alive_ = msg.keep_alive() && ++served_ < srv_.limits.max_requests_per_connection;
+    keep_alive_ = kind_ == SessionKind::counted && msg.keep_alive() &&
+                  ++served_ < srv_.limits.max_requests_per_connection;
     const bool head = r.method == "HEAD";
 
     if (srv_.pending.fetch_add(1) >= srv_.limits.max_pending_requests) {
@@ -383,7 +396,7 @@ class Session : public std::enable_shared_from_this<Session> {
   int served_ = 0;
   bool keep_alive_ = false;
   bool busy_ = false;  // a handler or a write is in flight: stop() lets it finish
-  bool counted_;
+  SessionKind kind_;
 };
 
 }  // namespace
@@ -398,12 +411,16 @@ void HttpServer::Impl::do_accept() {
       return;
     }
     stats.connections_accepted++;
-    if (stats.open_connections.load() >= limits.max_connections) {
-      stats.connections_refused++;
-      std::make_shared<Session>(*this, std::move(socket), false)->refuse_connection();
-    } else {
+    if (stats.open_connections.load() < limits.max_connections) {
       stats.open_connections++;
-      std::make_shared<Session>(*this, std::move(socket), true)->start();
+      std::make_shared<Session>(*this, std::move(socket), SessionKind::counted)->start();
+    } else if (overflow_open.load() < kOverflowConnections) {
+      overflow_open++;
+      std::make_shared<Session>(*this, std::move(socket), SessionKind::overflow)->start();
+    } else {
+      stats.connections_refused++;
+      beast::error_code ignored;
+      socket.close(ignored);
     }
     do_accept();
   });

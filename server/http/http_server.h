@@ -2,7 +2,8 @@
 // The HTTP/1.1 transport of the service (Boost.Beast on one Asio I/O thread). Connections are
 // read asynchronously, so a slow or idle client holds a socket, never a thread: handler threads
 // only ever see complete, size-checked requests. Every stage has a limit:
-//   connections  at most max_connections open; beyond it a 503 with Retry-After and close
+//   connections  at most max_connections open; beyond them a few more may still ask
+//                GET /healthz (anything else: 503 with Retry-After), the rest are closed
 //   headers      max_header_bytes, all of them within header_timeout_s (431 / 408)
 //   body         max_body_bytes counted while reading, whatever the transfer encoding; an
 //                over-limit Content-Length is refused from the header alone (413); the whole
@@ -40,7 +41,7 @@ struct HttpLimits {
 struct HttpTransportStats {
   std::atomic<std::int64_t> open_connections{0};
   std::atomic<std::uint64_t> connections_accepted{0};
-  std::atomic<std::uint64_t> connections_refused{0};  ///< over max_connections
+  std::atomic<std::uint64_t> connections_refused{0};  ///< over max_connections, not /healthz
   std::atomic<std::uint64_t> header_timeouts{0};
   std::atomic<std::uint64_t> body_timeouts{0};
   std::atomic<std::uint64_t> bodies_too_large{0};

@@ -39,6 +39,8 @@ TEST(ServiceHostile, AChunkedGigabyteIsCutAtTheBodyLimitAndMemoryStaysSmall) {
   EXPECT_LT(sent, 64 * kMiB);
   EXPECT_LT(peak, 100 * kMiB);
   EXPECT_EQ(timed_request(srv.port(), "GET", "/healthz").status, 200);
+  const std::string metrics = timed_request(srv.port(), "GET", "/metrics").response.body;
+  EXPECT_NE(metrics.find("brisance_http_bodies_too_large_total 1\n"), std::string::npos) << metrics;
 }
 
 TEST(ServiceHostile, AnOverLimitContentLengthIsRefusedFromTheHeaderAlone) {
@@ -149,16 +151,20 @@ TEST(ServiceHostile, IdleKeepAliveClientsHoldNoThreads) {
   measure("idle keep-alive connection closed after (--idle-timeout 2)", seconds_since(t0), "s");
 }
 
-TEST(ServiceHostile, ConnectionsBeyondTheLimitAreAnswered503WithRetryAfter) {
+TEST(ServiceHostile, ConnectionsBeyondTheLimitGet503ButHealthzStillAnswers) {
   TempDir dir;
   ServerProcess srv(dir.file("s.db"), dir.file("log"), {"--workers", "0", "--max-connections", "8"});
   ASSERT_GT(srv.port(), 0) << srv.log();
-  std::vector<std::unique_ptr<RawClient>> held;
-  for (int i = 0; i < 8; ++i) held.push_back(std::make_unique<RawClient>(srv.port()));
+  std::vector<std::unique_ptr<Trickler>> held;
+  for (int i = 0; i < 8; ++i) held.push_back(std::make_unique<Trickler>(srv.port(), 200));
   std::this_thread::sleep_for(std::chrono::milliseconds(200));
-  auto t = timed_request(srv.port(), "GET", "/healthz");
+  auto t = timed_request(srv.port(), "GET", "/v1/jobs");
   EXPECT_EQ(t.status, 503);
   EXPECT_EQ(t.response.header("Retry-After"), "1");
+  auto probe = timed_request(srv.port(), "GET", "/healthz");
+  measure("/healthz with --max-connections 8 held by tricklers", probe.seconds, "s");
+  EXPECT_EQ(probe.status, 200);
+  EXPECT_LT(probe.seconds, 1.0);
   held.clear();
   EXPECT_TRUE(eventually([&] { return timed_request(srv.port(), "GET", "/healthz").status == 200; },
                          std::chrono::seconds(5)));
