@@ -9,7 +9,7 @@ export DEBIAN_FRONTEND=noninteractive
 packages=(
   build-essential cmake pkg-config git
   libeigen3-dev libtbb-dev nlohmann-json3-dev libcpp-httplib-dev libsqlite3-dev
-  libvalijson-dev libgtest-dev libgmock-dev libbenchmark-dev libboost-math-dev
+  libvalijson-dev libgtest-dev libgmock-dev libbenchmark-dev libboost-math-dev libboost-dev
   sqlite3 curl librsvg2-bin python3-vtk9
   libopenmpi-dev openmpi-bin
 )

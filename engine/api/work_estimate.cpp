@@ -4,6 +4,7 @@
 #include <cmath>
 #include <map>
 #include <mutex>
+#include <omp.h>
 #include <string>
 
 #include "engine/api/run_job.h"
@@ -52,16 +53,29 @@ json patch_scene(const json& scene) {
   return p;
 }
 
-/// dt_crit of the patch; repeated submissions of one lattice and material reuse it.
+/// One OpenMP thread for the calling thread while it lives: a patch is too small to share, and
+/// a service's request threads should not each start a team of their own.
+class SerialOpenMP {
+ public:
+  SerialOpenMP() : before_(omp_get_max_threads()) { omp_set_num_threads(1); }
+  ~SerialOpenMP() { omp_set_num_threads(before_); }
+  SerialOpenMP(const SerialOpenMP&) = delete;
+  SerialOpenMP& operator=(const SerialOpenMP&) = delete;
+
+ private:
+  int before_;
+};
+
+/// dt_crit of the patch; repeated submissions of one lattice and material reuse it. One patch
+/// is built at a time, so a burst of identical submissions builds it once.
 double patch_dt_crit_s(const json& job) {
   const json patch = patch_scene(job["scene"]);
   const std::string key = patch.dump() + job["material"].dump() + job["seed"].dump();
   static std::mutex mutex;
   static std::map<std::string, double> cache;
-  {
-    std::lock_guard lock(mutex);
-    if (auto it = cache.find(key); it != cache.end()) return it->second;
-  }
+  std::lock_guard lock(mutex);
+  if (auto it = cache.find(key); it != cache.end()) return it->second;
+  SerialOpenMP serial;
   const Material material = material_from_job(job["material"]);
   SceneSummary summary;
   Model model = build_scene(patch, material, job["seed"].get<std::uint64_t>(), &summary);
@@ -69,7 +83,6 @@ double patch_dt_crit_s(const json& job) {
   adj.build(model.particles.size(), model.beams);
   const ContactParameters cp = ContactParameters::from(material, summary.d_min_m);
   const double dt = stable_timestep(model, adj, cp.stiffness_N_m).dt_crit_s;
-  std::lock_guard lock(mutex);
   if (cache.size() > 256) cache.clear();
   cache[key] = dt;
   return dt;
