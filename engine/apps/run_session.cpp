@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <omp.h>
 
+#include "engine/api/rank_split.h"
 #include "engine/api/run_files.h"
 #include "engine/apps/run_log.h"
 #include "engine/io/job_schema.h"
