@@ -9,15 +9,15 @@ function(brisance_area name)
 endfunction()
 
 brisance_area(common DEPS Eigen3::Eigen nlohmann_json::nlohmann_json)
-target_compile_definitions(brisance_common PUBLIC
-  BRISANCE_VERSION="${PROJECT_VERSION}" BRISANCE_GIT_COMMIT="${BRISANCE_GIT_COMMIT}")
-# The build a run log records: compiler, build type and the flags every file gets.
+# The build a run log records: version, commit, compiler, build type and the flags every file
+# gets. Only version.cpp sees them, so a new commit recompiles one file (and ccache can share
+# every other object between checkouts).
 string(TOUPPER "${CMAKE_BUILD_TYPE}" build_type_upper)
 get_directory_property(brisance_compile_options DIRECTORY ${PROJECT_SOURCE_DIR} COMPILE_OPTIONS)
 string(JOIN " " brisance_cxx_flags ${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${build_type_upper}}
        ${brisance_compile_options} ${OpenMP_CXX_FLAGS})
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/common/version.cpp PROPERTIES
-  COMPILE_DEFINITIONS "BRISANCE_COMPILER=\"${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}\";BRISANCE_BUILD_TYPE=\"${CMAKE_BUILD_TYPE}\";BRISANCE_CXX_FLAGS=\"${brisance_cxx_flags}\"")
+  COMPILE_DEFINITIONS "BRISANCE_VERSION=\"${PROJECT_VERSION}\";BRISANCE_GIT_COMMIT=\"${BRISANCE_GIT_COMMIT}\";BRISANCE_COMPILER=\"${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}\";BRISANCE_BUILD_TYPE=\"${CMAKE_BUILD_TYPE}\";BRISANCE_CXX_FLAGS=\"${brisance_cxx_flags}\"")
 brisance_area(analysis DEPS brisance_common Eigen3::Eigen Boost::headers)
 brisance_area(model DEPS brisance_common)
 brisance_area(scene DEPS brisance_model)
@@ -35,7 +35,6 @@ configure_file(${CMAKE_CURRENT_SOURCE_DIR}/io/embedded_schemas.cpp.in
 target_sources(brisance_io PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/io/embedded_schemas.cpp)
 # end io: embedded schemas
 brisance_area(api DEPS brisance_io brisance_scene brisance_kernel brisance_loads brisance_analysis)
-target_compile_definitions(brisance_io PUBLIC BRISANCE_SCHEMA_DIR="${PROJECT_SOURCE_DIR}/schemas")
 
 brisance_area(verify DEPS brisance_api)
 if(BRISANCE_MPI)
