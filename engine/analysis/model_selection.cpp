@@ -27,6 +27,26 @@ std::vector<LawSpec> variants(Law law) {
 
 }  // namespace
 
+int select_variant(const std::vector<SelectionCandidate>& c) {
+  // Lowest AICc among converged fits (any fit when none converged); then parsimony: the fewest
+  // parameters among the fits within ΔAICc ≤ 2 of it ("model no more than the data need").
+  int best = -1;
+  bool any_converged = false;
+  for (const auto& x : c) any_converged |= x.admissible && x.converged;
+  for (std::size_t i = 0; i < c.size(); ++i) {
+    if (!c[i].admissible || (any_converged && !c[i].converged)) continue;
+    if (best < 0 || c[i].aicc < c[best].aicc) best = static_cast<int>(i);
+  }
+  if (best >= 0) {
+    const double a_min = c[best].aicc;
+    for (std::size_t i = 0; i < c.size(); ++i) {
+      if (!c[i].admissible || (any_converged && !c[i].converged)) continue;
+      if (c[i].aicc <= a_min + 2 && c[i].n_params < c[best].n_params) best = static_cast<int>(i);
+    }
+  }
+  return best;
+}
+
 Seeds seeds_from_regions(const NsData& d, const RegionAnalysis& ra) {
   Seeds s;
   if (d.points.empty()) return s;
@@ -150,22 +170,10 @@ nlohmann::json fit_and_select(const NsData& d, const std::string& law,
     }
     admissible[i] = true;
   }
-  // Lowest AICc among converged fits (any fit when none converged); then parsimony: the fewest
-  // parameters among the fits within ΔAICc ≤ 2 of it ("model no more than the data need").
-  bool any_converged = false;
-  for (std::size_t i = 0; i < fits.size(); ++i) any_converged |= admissible[i] && fits[i].converged;
-  for (std::size_t i = 0; i < fits.size(); ++i) {
-    if (!admissible[i] || (any_converged && !fits[i].converged)) continue;
-    if (best < 0 || fits[i].aicc < fits[best].aicc) best = static_cast<int>(i);
-  }
-  if (best >= 0) {
-    const double a_min = fits[best].aicc;
-    for (std::size_t i = 0; i < fits.size(); ++i) {
-      if (!admissible[i] || (any_converged && !fits[i].converged)) continue;
-      if (fits[i].aicc <= a_min + 2 && fits[i].n_params < fits[best].n_params)
-        best = static_cast<int>(i);
-    }
-  }
+  std::vector<SelectionCandidate> ranked;
+  for (std::size_t i = 0; i < fits.size(); ++i)
+    ranked.push_back({fits[i].aicc, fits[i].n_params, admissible[i], fits[i].converged});
+  best = select_variant(ranked);
   j["candidates"] = cand;
   std::vector<std::string> warn;
   if (best < 0) {

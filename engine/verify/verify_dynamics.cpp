@@ -48,8 +48,9 @@ VerificationResult wave_speed() {
   conclude(r, c, c_ref, std::abs(c / c_ref - 1), 0.02, std::abs(c / c_ref - 1) <= 0.02);
   std::ostringstream note;
   note << "pulse-centroid arrival at 40 and 80 cells; " << bar.model.particles.size()
-       << " particles, " << run.steps << " steps; bulk √(12E/πρ) = "
-       << std::sqrt(12 * mat.E_Pa / (M_PI * mat.density_kg_m3)) << " m/s";
+       << " particles, " << run.steps << " steps; reference from k = E w²/L, m = ρπd³/6 over "
+          "the bar's bonds; bulk lattice √(12E/πρ) = "
+       << bulk_fcc_wave_speed_m_s(mat.E_Pa, mat.density_kg_m3) << " m/s";
   r.note = note.str();
   return r;
 }
@@ -97,8 +98,10 @@ VerificationResult rigid_rotation() {
 }
 
 VerificationResult energy_conservation() {
-  VerificationResult r = started("energy_conservation",
-                                 "energy drift |<E>_last 10% − <E>_first 10%| / E0 over 1e4 undamped steps");
+  VerificationResult r = started(
+      "energy_conservation",
+      "energy drift |<E>_last 10% − <E>_first 10%| / E0 over 1e4 undamped steps; oscillation "
+      "against the leapfrog's (Δt²/8) Σ(|F|²/m + |T|²/I) and its (ω_max Δt)² bound");
   const double d = 1e-4;
   Material mat = reference_material();
   Model m = fcc_block(4, 4, 4, d, mat);
@@ -108,19 +111,34 @@ VerificationResult energy_conservation() {
   // The block's fundamental shear shape: elastic vibration, no fracture.
   for (std::size_t i = 0; i < p.size(); ++i)
     p.vx[i] = 0.01 * std::sin(M_PI * (p.pz[i] - zmin) / (zmax - zmin));
-  Simulation sim(m, {.dt_s = 0.5 * beam_dt_crit_s(m), .fracture = false, .contacts = true});
+  const double dt_crit = beam_dt_crit_s(m), dt = 0.5 * dt_crit;
+  Simulation sim(m, {.dt_s = dt, .fracture = false, .contacts = true});
   sim.start();
   const double e0 = sim.energy().total_J();
-  // The leapfrog conserves a shadow energy: the measured energy oscillates by O((ω Δt)²)
-  // without drifting. Drift is the change of the running mean; the oscillation is reported.
+  // For a linear system the leapfrog (velocity Verlet) keeps each mode's
+  // ½v² + ½ω²x²(1 − (ωΔt)²/4) exactly, so the measured energy at a step exceeds that invariant
+  // by (Δt²/8) Σ_modes ω⁴x² = (Δt²/8) Σ_particles (|F|²/m + |T|²/I): no drift, an oscillation of
+  // O((ωΔt)²) whose size is known at every step. Started from rest positions (F = 0), E − E0
+  // is that sum itself, and it is bounded by ε/(1 − ε)·E0 with ε = (ω_max Δt)²/4.
+  auto shadow_excess = [&] {
+    double s = 0;
+    for (std::size_t i = 0; i < p.size(); ++i)
+      s += (p.fx[i] * p.fx[i] + p.fy[i] * p.fy[i] + p.fz[i] * p.fz[i]) * p.inv_mass[i] +
+           (p.tx[i] * p.tx[i] + p.ty[i] * p.ty[i] + p.tz[i] * p.tz[i]) * p.inv_inertia[i];
+    return dt * dt / 8 * s;
+  };
   const int steps = 10000, every = 10, window = steps / 10 / every;
   std::vector<double> samples;
-  double max_dev = 0;
+  double max_dev = 0, max_predicted = 0, max_mismatch = 0;
+  const double excess0 = shadow_excess();
   while (sim.steps() < static_cast<std::uint64_t>(steps)) {
     for (int s = 0; s < every; ++s) sim.step();
     const double e = sim.energy().total_J();
     samples.push_back(e);
+    const double predicted = shadow_excess() - excess0;
     max_dev = std::max(max_dev, std::abs(e - e0) / e0);
+    max_predicted = std::max(max_predicted, predicted / e0);
+    max_mismatch = std::max(max_mismatch, std::abs(e - e0 - predicted) / e0);
   }
   double first = 0, last = 0;
   for (int k = 0; k < window; ++k) {
@@ -128,10 +146,18 @@ VerificationResult energy_conservation() {
     last += samples[samples.size() - 1 - k];
   }
   const double drift = std::abs(last - first) / window / e0;
-  conclude(r, drift, 0, drift, 1e-4, sim.steps() == static_cast<std::uint64_t>(steps) && drift <= 1e-4);
+  const double eps = std::pow(2.0 / dt_crit * dt, 2) / 4;  // ω_max = 2/Δt_crit
+  const double bound = eps / (1 - eps);
+  // The oscillation must be the leapfrog's: its size predicted at every sample to 1e-4 of its
+  // amplitude (8e-8 measured; what remains is the co-rotational nonlinearity and rounding).
+  const bool shape = max_mismatch <= 1e-4 * max_dev && max_dev > 0;
+  conclude(r, drift, 0, drift, 1e-4,
+           sim.steps() == static_cast<std::uint64_t>(steps) && drift <= 1e-4 && shape &&
+               max_dev <= bound);
   std::ostringstream note;
-  note << p.size() << " particles, dt = 0.5 dt_crit; bounded oscillation max |E−E0|/E0 = "
-       << max_dev;
+  note << p.size() << " particles, dt = 0.5 dt_crit; oscillation max |E−E0|/E0 = " << max_dev
+       << " (leapfrog prediction " << max_predicted << ", largest mismatch " << max_mismatch
+       << ", must be ≤ 1e-4 of the oscillation; bound (ω_max Δt)²/4/(1 − …) = " << bound << ")";
   r.note = note.str();
   return r;
 }

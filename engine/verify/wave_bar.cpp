@@ -6,21 +6,30 @@
 #include <memory>
 #include <vector>
 
-#include "engine/kernel/beam_forces.h"
 #include "engine/loads/point_force.h"
+#include "engine/verify/reference_beam.h"
 #include "engine/verify/test_models.h"
 
 namespace brisance::verify {
 
 double axial_wave_speed_z_m_s(const Model& m) {
+  // Written from the inputs (E, the section's side w, ρ, the radii and the rest positions), not
+  // from the kernel's beam_stiffness or the store's masses, so that it can referee them.
+  const ParticleStore& p = m.particles;
+  const double E = m.material.E_Pa, w = m.section.width_m;
   double k_dz2 = 0, mass = 0;
   for (std::size_t b = 0; b < m.beams.size(); ++b) {
-    const double dz = m.beams.rest_length[b] * m.beams.az[b];
-    k_dz2 += beam_stiffness(m.section, m.beams.rest_length[b], m.beams.stiffness_factor[b]).axial *
-             dz * dz;
+    const double dz = p.pz[m.beams.j[b]] - p.pz[m.beams.i[b]];
+    k_dz2 += reference_beam(E, m.material.nu, w, m.beams.rest_length[b],
+                            m.beams.stiffness_factor[b]).axial_N_m * dz * dz;
   }
-  for (std::size_t i = 0; i < m.particles.size(); ++i) mass += m.particles.mass(i);
+  for (std::size_t i = 0; i < p.size(); ++i)
+    mass += sphere_mass_kg(p.radius[i], m.material.density_kg_m3);
   return std::sqrt(k_dz2 / mass);
+}
+
+double bulk_fcc_wave_speed_m_s(double E_Pa, double density_kg_m3) {
+  return std::sqrt(12.0 * E_Pa / (3.14159265358979323846 * density_kg_m3));
 }
 
 WaveBar wave_bar() {

@@ -27,8 +27,13 @@ struct WaveBar {
 WaveBar wave_bar();
 
 /// Long-wave speed of uniaxial strain along z from the beams' axial springs alone,
-/// c² = Σ_beams k_b Δz_b² / Σ m: exact for w = d (k_n = k_t) with Poisson ratio 0.
+/// c² = Σ_beams k_b Δz_b² / Σ m with k_b = f_b E w²/L_b and m = (4/3)πr³ρ, Δz from the rest
+/// positions: exact for w = d (k_n = k_t) with Poisson ratio 0.
 double axial_wave_speed_z_m_s(const Model& m);
+
+/// The same sum for the bulk FCC lattice of w = d beams: per particle 6 beams of k = E d, 4 of them
+/// with Δz² = d²/2, over m = ρπd³/6, so c = √(12E/(πρ)).
+double bulk_fcc_wave_speed_m_s(double E_Pa, double density_kg_m3);
 
 /// Force F0·sin²(πt/τ) along +z on each particle of `face` while t < τ.
 std::unique_ptr<Load> sin2_pulse_z(std::vector<std::uint32_t> face, double F0_N, double tau_s);

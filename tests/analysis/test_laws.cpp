@@ -4,6 +4,8 @@
 
 #include <cmath>
 #include <random>
+#include <utility>
+#include <vector>
 
 #include "engine/analysis/fit_api.h"
 #include "engine/analysis/laws.h"
@@ -90,28 +92,47 @@ TEST(LawFits, MassFractionsMatchDirectSum) {
   EXPECT_NEAR(mf.fines + mf.intermediate + mf.boulders, 1.0, 1e-12);
 }
 
+// Swebrec (thesis Eqs. 1.3–1.5) written out here, so that the data do not come from the function
+// under test: P = 1 / (1 + f), f = a [ln(x_max/x)/ln(x_max/x50)]^b
+// + (1 − a) [(x_max/x − 1)/(x_max/x50 − 1)]^c (a = 1 for the three-parameter form), P = 1 at and
+// above x_max.
+double swebrec_closed_form(double x, double x50, double x_max, double b, double a = 1,
+                           double c = 1) {
+  if (x >= x_max) return 1.0;
+  const double f = a * std::pow(std::log(x_max / x) / std::log(x_max / x50), b) +
+                   (1 - a) * std::pow((x_max / x - 1) / (x_max / x50 - 1), c);
+  return 1 / (1 + f);
+}
+
+const std::vector<double> kSieves = {0.063, 0.125, 0.25, 0.5,  1.0,  2.0, 4.0,
+                                     8.0,   16.0,  31.5, 63.0, 100.0, 150.0};
+
+TEST(Swebrec, CurveIsTheClosedForm) {
+  SwebrecFit f;
+  f.n_params = 3;
+  f.x50_mm = 20;
+  f.x_max_mm = 150;
+  f.b = 2.2;
+  for (double x : kSieves) EXPECT_NEAR(swebrec_p(f, x), swebrec_closed_form(x, 20, 150, 2.2), 1e-14) << x;
+  EXPECT_NEAR(swebrec_p(f, 20), 0.5, 1e-15);  // x50 passes half the mass by definition
+  f.n_params = 5;
+  f.a = 0.6;
+  f.c = 1.3;
+  for (double x : kSieves)
+    EXPECT_NEAR(swebrec_p(f, x), swebrec_closed_form(x, 20, 150, 2.2, 0.6, 1.3), 1e-14) << x;
+}
+
 TEST(Swebrec, RecoversThreeAndFiveParameterCurves) {
-  SwebrecFit truth;
-  truth.n_params = 3;
-  truth.x50_mm = 20;
-  truth.x_max_mm = 150;
-  truth.b = 2.2;
   std::vector<std::pair<double, double>> mpf;
-  for (double x : {0.063, 0.125, 0.25, 0.5, 1.0, 2.0, 4.0, 8.0, 16.0, 31.5, 63.0, 100.0, 150.0})
-    mpf.emplace_back(x, swebrec_p(truth, x));
+  for (double x : kSieves) mpf.emplace_back(x, swebrec_closed_form(x, 20, 150, 2.2));
   const SwebrecFit f3 = fit_swebrec(mpf, 3);
   ASSERT_TRUE(f3.ok) << f3.reason;
   EXPECT_NEAR(f3.x50_mm, 20, 0.2);
   EXPECT_NEAR(f3.x_max_mm, 150, 3);
   EXPECT_NEAR(f3.b, 2.2, 0.05);
   EXPECT_GT(f3.r2, 0.9999);
-  SwebrecFit t5 = truth;
-  t5.n_params = 5;
-  t5.a = 0.6;
-  t5.c = 1.3;
   mpf.clear();
-  for (double x : {0.063, 0.125, 0.25, 0.5, 1.0, 2.0, 4.0, 8.0, 16.0, 31.5, 63.0, 100.0, 150.0})
-    mpf.emplace_back(x, swebrec_p(t5, x));
+  for (double x : kSieves) mpf.emplace_back(x, swebrec_closed_form(x, 20, 150, 2.2, 0.6, 1.3));
   const SwebrecFit f5 = fit_swebrec(mpf, 5);
   ASSERT_TRUE(f5.ok) << f5.reason;
   EXPECT_GT(f5.r2, 0.999);

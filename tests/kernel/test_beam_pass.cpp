@@ -67,7 +67,9 @@ TEST(BeamPass, MatchesPerBeamResultsGatheredPerParticle) {
       EXPECT_LT(sa.newly_broken, a.beams.size());
     }
     EXPECT_EQ(sa.newly_broken, sb.newly_broken);
-    EXPECT_DOUBLE_EQ(sa.broken_energy_J, sb.broken_energy_J);
+    // The same beams' energies, summed per owner block in one path and in beam order in the
+    // other: equal to rounding (14 ulp seen), not to the bit.
+    EXPECT_NEAR(sa.broken_energy_J, sb.broken_energy_J, 1e-12 * std::abs(sb.broken_energy_J));
     // Same loads per beam and the same summation order: the same numbers (to rounding when
     // the build contracts multiply–adds into FMAs, which scalar and vector code may do
     // differently, e.g. BRISANCE_NATIVE on an FMA machine).
