@@ -3,7 +3,8 @@
 # Each entry: id, kind (sign, factor, off-by-one, swapped, formula, wiring), the file, the exact
 # text to find, what to put instead, how many times the text must occur (`count`; the check
 # refuses to plant when the code moved on and the text is no longer there exactly so), which
-# occurrence to change (`nth`, 1-based; default: every one), what the bug means, and `expect`: a
+# occurrence to change (`nth`, 1-based; default: every one), optional `alt` forms (the same bug in
+# the code as it was before a rearrangement), what the bug means, and `expect`: a
 # ctest regex of the tests meant to catch it (run first, to save time; the whole default suite runs
 # when they pass).
 #
@@ -28,6 +29,9 @@ MUTATIONS = [
          find="c[i].aicc <= a_min + 2 && c[i].n_params < c[best].n_params",
          replace="c[i].aicc <= a_min + 2 && c[i].n_params > c[best].n_params",
          count=1, what="model selection takes the most parameters within ΔAICc ≤ 2",
+         alt=[dict(find="fits[i].aicc <= a_min + 2 && fits[i].n_params < fits[best].n_params",
+                   replace="fits[i].aicc <= a_min + 2 && fits[i].n_params > fits[best].n_params",
+                   count=1)],
          expect=r"ModelSelection\."),
     dict(id="stored_s_f_from_s_f_err", kind="wiring",
          file="server/result_columns.cpp",

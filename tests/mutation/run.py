@@ -30,10 +30,18 @@ def log(msg):
 
 
 def source_files(repo):
-    """Tracked and untracked-but-not-ignored files of the working tree (what a build would see)."""
-    out = subprocess.run(["git", "-C", repo, "ls-files", "-z", "--cached", "--others",
-                          "--exclude-standard"], check=True, capture_output=True).stdout
-    return [f for f in out.decode().split("\0") if f and os.path.isfile(os.path.join(repo, f))]
+    """Tracked and untracked-but-not-ignored files of the working tree (what a build would see);
+    every file outside build*/ directories when the tree is not a git checkout."""
+    git = subprocess.run(["git", "-C", repo, "rev-parse", "--show-toplevel"], capture_output=True, text=True)
+    if git.returncode == 0 and os.path.samefile(git.stdout.strip(), repo):
+        out = subprocess.run(["git", "-C", repo, "ls-files", "-z", "--cached", "--others",
+                              "--exclude-standard"], check=True, capture_output=True).stdout
+        return [f for f in out.decode().split("\0") if f and os.path.isfile(os.path.join(repo, f))]
+    files = []
+    for root, dirs, names in os.walk(repo):
+        dirs[:] = [d for d in dirs if not d.startswith("build") and d != ".git"]
+        files += [os.path.relpath(os.path.join(root, n), repo) for n in names]
+    return files
 
 
 def sync_tree(repo, dest, keep):
@@ -98,22 +106,27 @@ def ctest(build_dir, jobs, regex=None, stop_early=True, timeout_s=600):
 
 
 def plant(path, m):
+    """Applies the mutation (or the first of its `alt` forms whose text occurs as listed, for code
+    that has been rearranged since); returns the original text, or None and the count found."""
     with open(path) as f:
         text = f.read()
     found = text.count(m["find"])
-    if found != m["count"]:
-        return None, found
-    nth = m.get("nth")
-    if nth is None:
-        mutated = text.replace(m["find"], m["replace"])
-    else:
-        at = -1
-        for _ in range(nth):
-            at = text.index(m["find"], at + 1)
-        mutated = text[:at] + m["replace"] + text[at + len(m["find"]):]
-    with open(path, "w") as f:
-        f.write(mutated)
-    return text, found
+    for form in [m] + m.get("alt", []):
+        n = text.count(form["find"])
+        if n != form["count"]:
+            continue
+        nth = form.get("nth")
+        if nth is None:
+            mutated = text.replace(form["find"], form["replace"])
+        else:
+            at = -1
+            for _ in range(nth):
+                at = text.index(form["find"], at + 1)
+            mutated = text[:at] + form["replace"] + text[at + len(form["find"]):]
+        with open(path, "w") as f:
+            f.write(mutated)
+        return text, n
+    return None, found
 
 
 def restore(path, text):
@@ -125,6 +138,9 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--work", default=os.path.join("/tmp", f"brisance-mutation-{os.getuid()}"),
                     help="the copy of the tree, with its build in build/ (default: %(default)s)")
+    ap.add_argument("--tree", default="",
+                    help="source tree to copy (default: the checkout holding this script); e.g. an "
+                         "older revision exported with git archive, to see what its tests missed")
     ap.add_argument("--only", default="", help="regex of mutation ids to run")
     ap.add_argument("--list", action="store_true", help="list the mutations and exit")
     ap.add_argument("--jobs", type=int, default=2, help="build and ctest parallelism (default 2)")
@@ -145,8 +161,9 @@ def main():
         log(f"no mutation id matches '{args.only}'")
         return 2
 
-    repo = subprocess.run(["git", "-C", HERE, "rev-parse", "--show-toplevel"], check=True,
-                          capture_output=True, text=True).stdout.strip()
+    repo = os.path.abspath(args.tree) if args.tree else subprocess.run(
+        ["git", "-C", HERE, "rev-parse", "--show-toplevel"], check=True, capture_output=True,
+        text=True).stdout.strip()
     # The copy keeps the tree's layout (its build directory inside it, as in a checkout) and
     # ccache's base_dir is the copy, so the compiler sees the same relative paths as in the
     # developer's own build and most objects come from the cache.
