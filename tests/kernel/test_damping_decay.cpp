@@ -19,7 +19,7 @@ using namespace brisance;
 
 constexpr double kPi = 3.14159265358979323846;
 
-TEST(DampingDecay, FreeSphereSlowsAsExpMinusCt) {
+TEST(DampingDecay, FreeSphereDecaysAsExpMinusCt) {
   Model m;
   m.material = verify::reference_material();
   m.material.damping_per_s = 1e5;
