@@ -8,6 +8,9 @@
 #include <utility>
 #include <vector>
 
+#include "engine/analysis/regions.h"
+#include "engine/analysis/sieve.h"
+
 namespace brisance::analysis::testing {
 
 inline std::string fixture_dir() { return std::string(BRISANCE_SOURCE_DIR) + "/tests/fixtures/sieve"; }
@@ -65,6 +68,17 @@ inline std::optional<double> x_min_override(const std::string& id) {
     if (r.at("id") == id && !r.at("x_min_mm_override").empty())
       return std::stod(r.at("x_min_mm_override"));
   return std::nullopt;
+}
+
+/// The straight-line fit of one row of expected_regressions.csv: its data set, with its x_min
+/// override, in its window.
+inline Region region_of_row(const std::map<std::string, std::string>& row) {
+  std::optional<double> x_min;
+  if (!row.at("x_min_mm_override").empty()) x_min = std::stod(row.at("x_min_mm_override"));
+  const NsData d =
+      sieve_to_ns(parse_sieve_csv(read_file(fixture_dir() + "/" + row.at("id") + ".csv")), x_min);
+  return fit_region(d, points_in_window(d, std::stod(row.at("window_lo_mm")),
+                                        std::stod(row.at("window_hi_mm"))));
 }
 
 }  // namespace brisance::analysis::testing

@@ -22,11 +22,7 @@ TEST(SieveFixtures, RegionSlopesAndPointCountsMatchReproducedValues) {
   for (const auto& r : rows) {
     const std::string id = r.at("id");
     SCOPED_TRACE(id + " " + r.at("region"));
-    std::optional<double> x_min;
-    if (!r.at("x_min_mm_override").empty()) x_min = std::stod(r.at("x_min_mm_override"));
-    const NsData d = sieve_to_ns(parse_sieve_csv(read_file(fixture_dir() + "/" + id + ".csv")), x_min);
-    const Region g = fit_region(d, points_in_window(d, std::stod(r.at("window_lo_mm")),
-                                                    std::stod(r.at("window_hi_mm"))));
+    const Region g = region_of_row(r);
     ASSERT_TRUE(g.ok) << g.reason;
     EXPECT_EQ(g.points.size(), std::stoul(r.at("n_points")));
     EXPECT_NEAR(g.line.slope, std::stod(r.at("alpha_reproduced")), 0.002);

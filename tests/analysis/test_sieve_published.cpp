@@ -8,8 +8,6 @@
 #include <cmath>
 #include <iostream>
 
-#include "engine/analysis/regions.h"
-#include "engine/analysis/sieve.h"
 #include "tests/analysis/fixtures.h"
 
 namespace brisance::analysis {
@@ -24,11 +22,7 @@ TEST(SievePublished, RegionSlopesAgreeWithThePrintedValues) {
   for (const auto& r : rows) {
     const std::string id = r.at("id");
     SCOPED_TRACE(id + " " + r.at("region"));
-    std::optional<double> x_min;
-    if (!r.at("x_min_mm_override").empty()) x_min = std::stod(r.at("x_min_mm_override"));
-    const NsData d = sieve_to_ns(parse_sieve_csv(read_file(fixture_dir() + "/" + id + ".csv")), x_min);
-    const Region g = fit_region(d, points_in_window(d, std::stod(r.at("window_lo_mm")),
-                                                    std::stod(r.at("window_hi_mm"))));
+    const Region g = region_of_row(r);
     ASSERT_TRUE(g.ok) << g.reason;
     const double printed = std::stod(r.at("alpha_paper"));
     const double tolerance = id == "E1_6gm" ? 0.023 : 0.011;

@@ -11,6 +11,7 @@
 #include <cmath>
 #include <iomanip>
 #include <map>
+#include <memory>
 #include <set>
 #include <sstream>
 
@@ -209,25 +210,40 @@ std::string number_text(double v) {
   return o.str();
 }
 
-TEST(ResultColumnsRoundTrip, EveryStoredColumnHoldsItsOwnPlantedValue) {
-  const PlantedDocument planted = planted_documents();
-  ASSERT_GT(planted.leaves.size(), 20u);
-  EngineHooks hooks = fake_engine();
-  hooks.run = [&](const json& job, const RunControl&) {
-    return planted.doc[job.at("seed").get<int>() - 1];
-  };
-  TempDir dir;
-  TestServer srv(dir.file("s.db"), hooks);
-  auto c = srv.client();
-  const std::int64_t id[2] = {submit(*c, small_job(1)), submit(*c, small_job(2))};
-  ASSERT_TRUE(eventually([&] {
-    return job_state(*c, id[0]) == "succeeded" && job_state(*c, id[1]) == "succeeded";
-  }));
+/// A real server whose stand-in simulation returns planted document 0 for the job of seed 1 and
+/// document 1 for seed 2; both jobs run to success, and their stored rows are read back.
+class ResultColumnsRoundTrip : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    EngineHooks hooks = fake_engine();
+    hooks.run = [this](const json& job, const RunControl&) {
+      return planted.doc[job.at("seed").get<int>() - 1];
+    };
+    srv = std::make_unique<TestServer>(dir.file("s.db"), hooks);
+    c = srv->client();
+    id[0] = submit(*c, small_job(1));
+    id[1] = submit(*c, small_job(2));
+    ASSERT_TRUE(eventually([&] {
+      return job_state(*c, id[0]) == "succeeded" && job_state(*c, id[1]) == "succeeded";
+    }));
+    db = std::make_unique<Connection>(dir.file("s.db"), false, 5000);
+    cols = results_table_columns(*db);
+    rows = stored_rows(*db, cols);
+    ASSERT_EQ(rows.size(), 2u);
+  }
 
-  Connection db(dir.file("s.db"), false, 5000);
-  const std::vector<StoredColumn> cols = results_table_columns(db);
-  const auto rows = stored_rows(db, cols);
-  ASSERT_EQ(rows.size(), 2u);
+  const PlantedDocument planted = planted_documents();
+  TempDir dir;
+  std::unique_ptr<TestServer> srv;
+  std::unique_ptr<httplib::Client> c;
+  std::int64_t id[2] = {0, 0};
+  std::unique_ptr<Connection> db;
+  std::vector<StoredColumn> cols;
+  std::vector<std::map<std::string, json>> rows;
+};
+
+TEST_F(ResultColumnsRoundTrip, EveryStoredColumnHoldsItsOwnPlantedValue) {
+  ASSERT_GT(planted.leaves.size(), 20u);
   const json http_rows = get_json(*c, "/v1/results?order=id&limit=10")["results"];
   ASSERT_EQ(http_rows.size(), 2u);
 
@@ -277,22 +293,7 @@ TEST(ResultColumnsRoundTrip, EveryStoredColumnHoldsItsOwnPlantedValue) {
   EXPECT_GE(result_columns, 10u);
 }
 
-TEST(ResultColumnsRoundTrip, EveryQueryableColumnFiltersAndOrdersOnItsOwnValues) {
-  const PlantedDocument planted = planted_documents();
-  EngineHooks hooks = fake_engine();
-  hooks.run = [&](const json& job, const RunControl&) {
-    return planted.doc[job.at("seed").get<int>() - 1];
-  };
-  TempDir dir;
-  TestServer srv(dir.file("s.db"), hooks);
-  auto c = srv.client();
-  const std::int64_t id[2] = {submit(*c, small_job(1)), submit(*c, small_job(2))};
-  ASSERT_TRUE(eventually([&] {
-    return job_state(*c, id[0]) == "succeeded" && job_state(*c, id[1]) == "succeeded";
-  }));
-  Connection db(dir.file("s.db"), false, 5000);
-  const auto rows = stored_rows(db, results_table_columns(db));
-  ASSERT_EQ(rows.size(), 2u);
+TEST_F(ResultColumnsRoundTrip, EveryQueryableColumnFiltersAndOrdersOnItsOwnValues) {
   const std::vector<std::int64_t> first{id[0]}, second{id[1]}, both{id[0], id[1]},
       reversed{id[1], id[0]};
 
