@@ -141,11 +141,15 @@ TEST(BeamPass, SameBitsForAnyThreadCountBlockSizeAndBeamOrder) {
     omp_set_num_threads(before);
     return std::pair{s.newly_broken, sums(m)};
   };
-  const auto one = run(1, kSmallBlock, false), two = run(2, kSmallBlock, false);
-  EXPECT_EQ(one.first, two.first);
-  EXPECT_EQ(one.second.f, two.second.f);
-  EXPECT_EQ(one.second.t, two.second.t);
-  EXPECT_EQ(one.second.tag, two.second.tag);
+  const auto one = run(1, kSmallBlock, false);
+  // More threads than cores as well: the blocks, not the threads, fix every sum.
+  for (const int threads : {2, 3, 5}) {
+    const auto other = run(threads, kSmallBlock, false);
+    EXPECT_EQ(one.first, other.first) << threads << " threads";
+    EXPECT_EQ(one.second.f, other.second.f) << threads << " threads";
+    EXPECT_EQ(one.second.t, other.second.t) << threads << " threads";
+    EXPECT_EQ(one.second.tag, other.second.tag) << threads << " threads";
+  }
   // Another block size or beam order changes the summation order only: equal to rounding.
   for (const auto& other : {run(2, 100, false), run(2, kSmallBlock, true)}) {
     EXPECT_EQ(one.first, other.first);
