@@ -13,6 +13,7 @@ Exit status: 0 when no mutation survived, 1 when one did, 2 on bad usage or a br
 """
 import argparse
 import filecmp
+import json
 import os
 import re
 import shutil
@@ -76,8 +77,23 @@ def run(cmd, cwd=None, timeout=None, env=None):
     return p.returncode, p.stdout + p.stderr, time.time() - t0
 
 
-def build(build_dir, jobs):
-    return run(["nice", "-n", "10", "cmake", "--build", build_dir, f"-j{jobs}"])
+def build(build_dir, jobs, targets=()):
+    cmd = ["nice", "-n", "10", "cmake", "--build", build_dir, f"-j{jobs}"]
+    if targets:
+        cmd += ["--target", *targets]
+    return run(cmd)
+
+
+def executables_of(build_dir, regex):
+    """Build targets of the test executables that hold the tests matching `regex` (and the
+    brisance binary, which the CLI and service tests start)."""
+    p = subprocess.run(["ctest", "--test-dir", build_dir, "--show-only=json-v1", "-R", regex],
+                       capture_output=True, text=True)
+    if p.returncode:
+        return []
+    tests = json.loads(p.stdout).get("tests", [])
+    targets = {os.path.basename(t["command"][0]) for t in tests if t.get("command")}
+    return sorted(targets | {"brisance"}) if targets else []
 
 
 def failed_tests(build_dir):
@@ -127,6 +143,11 @@ def plant(path, m):
             f.write(mutated)
         return text, n
     return None, found
+
+
+def last_line(out):
+    lines = out.strip().splitlines()
+    return lines[-1][:120] if lines else ""
 
 
 def restore(path, text):
@@ -200,17 +221,25 @@ def main():
             continue
         t0 = time.time()
         try:
-            code, out, _ = build(bld, args.jobs)
-            if code:
-                rows.append((m, "no-build", out.strip().splitlines()[-1][:120] if out.strip() else "", time.time() - t0))
-                log(f'{m["id"]}: does not build')
-                continue
+            # The tests meant to catch it first, with only their executables rebuilt: a header
+            # change then costs the engine and one test executable, not the whole tree.
             caught_by, total = [], 0
-            if m.get("expect") and not args.full:
+            targets = executables_of(bld, m["expect"]) if m.get("expect") and not args.full else []
+            if targets:
+                code, out, _ = build(bld, args.jobs, targets)
+                if code:
+                    rows.append((m, "no-build", last_line(out), time.time() - t0))
+                    log(f'{m["id"]}: does not build')
+                    continue
                 code, caught_by, total, _, _ = ctest(bld, args.jobs, regex=m["expect"], stop_early=False)
                 if total == 0:
                     caught_by = []
             if not caught_by:
+                code, out, _ = build(bld, args.jobs)
+                if code:
+                    rows.append((m, "no-build", last_line(out), time.time() - t0))
+                    log(f'{m["id"]}: does not build')
+                    continue
                 code, caught_by, total, _, out = ctest(bld, args.jobs, stop_early=not args.full)
                 if code and not caught_by:
                     caught_by = ["(ctest failed: " + out.strip().splitlines()[-1][:80] + ")"]
