@@ -22,6 +22,7 @@ void expect_same_energy(const EnergyAccount& a, const EnergyAccount& b, std::uin
   EXPECT_EQ(a.beam_elastic_J, b.beam_elastic_J) << "step " << step;
   EXPECT_EQ(a.contact_J, b.contact_J) << "step " << step;
   EXPECT_EQ(a.damping_dissipated_J, b.damping_dissipated_J) << "step " << step;
+  EXPECT_EQ(a.bond_damping_dissipated_J, b.bond_damping_dissipated_J) << "step " << step;
   EXPECT_EQ(a.contact_dissipated_J, b.contact_dissipated_J) << "step " << step;
   EXPECT_EQ(a.broken_beams_J, b.broken_beams_J) << "step " << step;
   EXPECT_EQ(a.external_work_J, b.external_work_J) << "step " << step;
@@ -91,6 +92,14 @@ void compare_runs(test::JobSetup one, int steps, int every, double margin_scale 
 
 TEST(SplitRun, ExpandingBoxMatchesOneProcessBitForBit) {
   test::JobSetup s = test::job_setup("quickstart.json", {});
+  set_expansion_velocity(s.model.particles, 3000);
+  compare_runs(std::move(s), 120, 40);
+}
+
+TEST(SplitRun, BondDampedExpandingBoxMatchesOneProcess) {
+  // Bond dashpots act on both ends' velocities: across the cut one end is a ghost.
+  test::JobSetup s = test::job_setup("quickstart.json", {"material.bond_damping_per_us=2"});
+  ASSERT_GT(s.model.material.bond_damping_per_s, 0);
   set_expansion_velocity(s.model.particles, 3000);
   compare_runs(std::move(s), 120, 40);
 }

@@ -67,10 +67,20 @@ class Ranks : public ::testing::Test {
   fs::path dir_;
 };
 
+/// The history columns only a whole model gives (engine/io/history.h).
+constexpr const char* kWholeModelHistory[] = {"intact_beams", "fragments", "largest_fragment",
+                                               "contact_candidates"};
+
 /// The parts of a result that must not depend on how the run was split.
 json physics_of(json r) {
   for (const char* k : {"timing", "provenance", "decomposition", "vtk"}) r.erase(k);
   for (auto& rep : r["replicas"]) rep.erase("wall_s");
+  // A rank's part of the model cannot count beams or fragments: a split run leaves these history
+  // columns null (expect_split_recorded checks that), the others but the wall time must agree.
+  if (r.contains("history")) {
+    for (const char* c : kWholeModelHistory) r["history"].erase(c);
+    r["history"].erase("wall_s");
+  }
   return r;
 }
 
@@ -86,6 +96,11 @@ void expect_split_recorded(const json& r, int ranks) {
   ASSERT_TRUE(r.contains("decomposition"));
   EXPECT_EQ(r["decomposition"]["particles_per_rank"].size(), static_cast<std::size_t>(ranks));
   EXPECT_GE(r["decomposition"]["particles_imbalance"].get<double>(), 1.0);
+  ASSERT_TRUE(r.contains("history"));
+  for (const char* c : kWholeModelHistory) {
+    ASSERT_TRUE(r["history"].contains(c)) << c;
+    for (const auto& v : r["history"][c]) EXPECT_TRUE(v.is_null()) << c << ": " << v;
+  }
   for (const auto& problem : brisance::validate_result(r))
     ADD_FAILURE() << "result schema: " << problem;
 }
@@ -116,6 +131,30 @@ TEST_F(Ranks, CrackCubeIsTheSameOnTwoAndThreeRanks) {
   const json one = run("crack_cube.json", sets, 0, 1);
   expect_same_result(one, run("crack_cube.json", sets, 2, 1), "2 x 1");
   expect_same_result(one, run("crack_cube.json", sets, 3, 2), "3 x 2");
+}
+
+TEST_F(Ranks, BondDampedQuickstartIsTheSameOnTwoRanks) {
+  // The bond dashpots read both ends' velocities, so a beam across the cut needs its ghost end's
+  // velocity of this very step.
+  const std::string sets = "--set run.t_end_us=2 --set material.bond_damping_per_us=2";
+  const json one = run("quickstart.json", sets, 0, 1);
+  ASSERT_GT(one["energy"]["bond_damping_dissipated_J"].get<double>(), 0);
+  ASSERT_GT(one["broken_beams"].get<long>(), 0);
+  const json split = run("quickstart.json", sets, 2, 1);
+  expect_same_result(one, split, "2 x 1, bond damping");
+  expect_split_recorded(split, 2);
+}
+
+TEST_F(Ranks, CheckpointsOnSeveralRanksAreRefusedNamingTheField) {
+  for (const char* field : {"checkpoint_every_us", "checkpoint_every_wall_s"}) {
+    const Outcome o = launch(2, std::string("'" BRISANCE_BINARY "' run '") + BRISANCE_SOURCE_DIR +
+                                    "/examples/quickstart.json' --quiet --out out --set run.t_end_us=1 "
+                                    "--set run." + field + "=0.5");
+    EXPECT_EQ(o.exit_code, 2) << field << ": " << o.err;
+    EXPECT_NE(o.err.find(field), std::string::npos) << o.err;
+    EXPECT_NE(o.err.find("one process"), std::string::npos) << o.err;
+    EXPECT_FALSE(fs::exists(dir_ / "out" / "result.json")) << field;
+  }
 }
 
 TEST_F(Ranks, FailureOnRankZeroStopsEveryRankWithItsReason) {
