@@ -193,4 +193,11 @@ MUTATIONS = [
          find='{"s_i", "s_i", ColumnType::real},', replace='{"s_i", "s_b", ColumnType::real},',
          count=1, what="/v1/results?min_s_i= filters on s_b",
          expect=r"ResultColumnsRoundTrip\."),
+    # --- runs split over MPI ranks ------------------------------------------------------------
+    dict(id="ghost_spin_not_refreshed", kind="wiring",
+         file="engine/parallel/halo.cpp",
+         find="for (std::size_t k = 0; k < kStateDoubles; ++k) a[k][i] = in[k];",
+         replace="for (std::size_t k = 0; k < kStateDoubles; ++k) if (k != 10) a[k][i] = in[k];",
+         count=1, what="a ghost's ω_x is not refreshed each step (the bond dashpots across the cut read a stale one)",
+         expect=r"mpi\.split_run\.np2|Ranks\.BondDamped"),
 ]

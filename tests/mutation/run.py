@@ -92,7 +92,10 @@ def executables_of(build_dir, regex):
     if p.returncode:
         return []
     tests = json.loads(p.stdout).get("tests", [])
-    targets = {os.path.basename(t["command"][0]) for t in tests if t.get("command")}
+    # An executable of the build tree anywhere in the command (the MPI tests start under mpirun).
+    root = os.path.abspath(build_dir) + os.sep
+    targets = {os.path.basename(c) for t in tests for c in t.get("command", [])
+               if os.path.abspath(c).startswith(root)}
     return sorted(targets | {"brisance"}) if targets else []
 
 
@@ -155,6 +158,39 @@ def restore(path, text):
         f.write(text)
 
 
+def plant_together(chosen, src, bld, jobs):
+    """--together: every mutation planted at once, one build, one whole default suite."""
+    planted, originals = [], []
+    try:
+        for m in chosen:
+            path = os.path.join(src, m["file"])
+            original, found = plant(path, m) if os.path.exists(path) else (None, 0)
+            if original is None:
+                log(f'{m["id"]}: n/a (text found {found}x, listed {m["count"]}x)')
+                continue
+            planted.append(m["id"])
+            originals.append((path, original))
+        log(f"planted together: {', '.join(planted)}")
+        code, out, secs = build(bld, jobs)
+        if code:
+            log("the mutated copy does not build:\n" + out[-3000:])
+            return 2
+        code, failed, total, secs, out = ctest(bld, jobs, stop_early=False)
+        if code and not failed:
+            failed = ["(ctest failed: " + out.strip().splitlines()[-1][:80] + ")"]
+    finally:
+        for path, original in reversed(originals):  # the first original is the file as it was
+            restore(path, original)
+    build(bld, jobs)
+    if failed:
+        log(f"{len(planted)} planted together: {len(failed)} of {total} tests fail ({secs:.0f} s): "
+            + ", ".join(failed))
+        return 0
+    log(f"{len(planted)} planted together: all {total} tests pass ({secs:.0f} s): the default "
+        "suite notices none of them (unless one hides another)")
+    return 1
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--work", default=os.path.join("/tmp", f"brisance-mutation-{os.getuid()}"),
@@ -171,6 +207,11 @@ def main():
     ap.add_argument("--skip-baseline", action="store_true",
                     help="do not run the unmutated suite first (it must pass for a report to mean anything)")
     ap.add_argument("--report", default="", help="also write the report (markdown) to this file")
+    ap.add_argument("--together", action="store_true",
+                    help="plant every chosen mutation at once and run the whole default suite once: "
+                         "a quick screen of a tree whose suite is expected to miss them all (when it "
+                         "passes, no test notices any of them, unless one bug hides another; when it "
+                         "fails, the failed tests are listed: check those mutations one at a time)")
     args = ap.parse_args()
 
     chosen = [m for m in MUTATIONS if re.search(args.only, m["id"])]
@@ -210,6 +251,9 @@ def main():
             log(f"the unmutated default suite fails ({', '.join(failed) or out[-2000:]}): no report")
             return 2
         log(f"baseline: {total} tests pass in {secs:.0f} s")
+
+    if args.together:
+        return plant_together(chosen, src, bld, args.jobs)
 
     rows = []
     for m in chosen:
