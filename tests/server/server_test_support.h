@@ -3,6 +3,7 @@
 // OS-assigned loopback port (stopped by a scope guard), the real httplib client, and a
 // stand-in simulation whose length the job itself sets.
 #include <chrono>
+#include <csignal>
 #include <filesystem>
 #include <functional>
 #include <memory>
@@ -18,6 +19,11 @@
 #include "server/service_app.h"
 
 namespace brisance::server::testing {
+
+/// A client that still sends its body after the server answered and closed (a refused request)
+/// gets EPIPE, not a signal that ends the whole test executable; the service does the same
+/// (service_app.cpp), but the in-process servers here do not run its main.
+inline const bool kSigpipeIgnored = (std::signal(SIGPIPE, SIG_IGN), true);
 
 /// A fresh directory under the system temp dir, removed at scope exit.
 class TempDir {
