@@ -52,6 +52,7 @@ endif()
 
 add_subdirectory(engine)
 add_subdirectory(server)
+include(cmake/install_and_package.cmake)
 
 if(BRISANCE_BUILD_TESTS)
   enable_testing()

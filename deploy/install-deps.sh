@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Installs every build, test and benchmark dependency from Debian 12's archive.
 # Used by README's set-up command and by .ci/run, so both see the same machine.
-# Usage: deploy/install-deps.sh [--with-slow]
+# Usage: deploy/install-deps.sh [--with-slow] [--with-slurm]
 set -euo pipefail
 SUDO=""
 if [[ $(id -u) -ne 0 ]]; then SUDO="sudo"; fi
@@ -17,9 +17,15 @@ packages=(
 # --with-slow: also what the slow tests and the benchmarks use (headless Chromium for the
 # job-page screenshot, wrk for the HTTP load test, Yade and LAMMPS with GNU time for
 # bench/peers.sh, matplotlib for bench/speed_accuracy/plot.py). Not needed for the default suite.
-if [[ "${1:-}" == "--with-slow" ]]; then
-  packages+=(chromium wrk yade lammps time python3-matplotlib)
-fi
+# --with-slurm: a one-node Slurm cluster for the tests labelled `slurm` (they start munged,
+# slurmctld and slurmd themselves, as root) and the Slurm executor. Without it they skip.
+for arg in "$@"; do
+  case "$arg" in
+    --with-slow) packages+=(chromium wrk yade lammps time python3-matplotlib) ;;
+    --with-slurm) packages+=(slurm-wlm munge) ;;
+    *) echo "install-deps: unknown option $arg (allowed: --with-slow, --with-slurm)" >&2; exit 2 ;;
+  esac
+done
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -307,7 +307,9 @@ components:
         t_end_us: {type: number, nullable: true}
         eta_s: {type: number, nullable: true}
         particle_steps_per_s: {type: number, nullable: true}
-        attempts: {type: integer, description: Runs started; a run interrupted by a dying process counts, after 3 the job fails}
+        attempts: {type: integer, description: "Runs started. A run the service stopped or lost by dying is given back, except an in-process (--executor thread) run; after 3 of those the job fails"}
+        executor: {type: string, enum: [thread, local, slurm], description: Where the latest run ran (absent before the first run)}
+        executor_ref: {type: string, description: "The executor's handle of that run: the Slurm job id under --executor slurm"}
         cancel_requested: {type: boolean}
         error: {type: string, nullable: true}
         spec_hash: {type: string}

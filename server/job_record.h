@@ -37,6 +37,10 @@ struct JobRecord {
   std::optional<double> started_at_s;
   std::optional<double> finished_at_s;
   std::optional<double> run_s;
+  /// The executor of the latest run ("thread", "local", "slurm") and its handle of that run
+  /// (the Slurm job id), so a service started later knows what runs where.
+  std::optional<std::string> executor;
+  std::optional<std::string> executor_ref;
 };
 
 /// Unix time now, in seconds with sub-millisecond resolution.

@@ -67,6 +67,7 @@ Submission JobService::submit(const std::string& body,
   nlohmann::json valid;
   try {
     valid = engine_.validate(job);
+    workers_.check_runnable(valid);
   } catch (const InputError& e) {
     throw ApiError(400, "invalid_job", e.what(), e.pointer());
   }

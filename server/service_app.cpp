@@ -21,13 +21,17 @@ ServiceApp::~ServiceApp() { stop(); }
 int ServiceApp::start() {
   lock_ = std::make_unique<InstanceLock>(options_.db_path);
   store_ = std::make_unique<Store>(StoreOptions{options_.db_path});
-  recovery_ = store_->recover_interrupted(options_.max_attempts);
+  ExecutorOptions eo = options_.executor;
+  eo.stop_grace_s = options_.shutdown_grace_s;
+  executor_ = make_executor(eo, options_.db_path, engine_.run);
+  recovery_ = store_->recover_interrupted(options_.max_attempts,
+                                          executor_->reattaches() ? executor_->name() : "");
 
   WorkerOptions wo;
   wo.workers = options_.workers;
   wo.threads_per_job = options_.threads_per_job;
   wo.progress_save_interval_s = options_.progress_save_interval_s;
-  workers_ = std::make_unique<WorkerPool>(*store_, engine_.run, wo);
+  workers_ = std::make_unique<WorkerPool>(*store_, *executor_, wo);
   ServiceLimits limits;
   limits.max_queue = options_.max_queue;
   limits.max_particles = options_.max_particles;
@@ -38,7 +42,9 @@ int ServiceApp::start() {
     const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGE_SIZE);
     if (pages > 0 && page > 0)
       limits.max_job_memory_bytes =
-          0.8 * static_cast<double>(pages) * static_cast<double>(page) / std::max(1, options_.workers);
+          0.8 * static_cast<double>(pages) * static_cast<double>(page) /
+          // Slurm jobs run on other machines: --workers there is how many are handed over.
+          (options_.executor.kind == "slurm" ? 1 : std::max(1, options_.workers));
   }
   service_ = std::make_unique<JobService>(*store_, *workers_, engine_, limits);
 
@@ -60,7 +66,7 @@ int ServiceApp::start() {
                      " could submit jobs; set a token (--token-file FILE or BRISANCE_TOKEN), "
                      "listen on 127.0.0.1, or pass --allow-no-token (e.g. behind a proxy that "
                      "authenticates)");
-  workers_->start();
+  workers_->start(recovery_.reattach);
   http_->start();
   return port_;
 }
@@ -87,14 +93,19 @@ int run_service(const ServeOptions& options) {
   ServiceApp app(options, engine_hooks());
   int port = app.start();
   const RecoveryReport& r = app.recovery();
-  if (r.requeued || r.failed || r.cancelled)
+  if (r.requeued || r.failed || r.cancelled || !r.reattach.empty())
     std::fprintf(stderr,
                  "brisance serve: recovered interrupted jobs: %d re-queued, %d failed (out of "
-                 "attempts), %d cancelled\n",
-                 r.requeued, r.failed, r.cancelled);
-  std::printf("brisance serve: listening on http://%s:%d (db %s, %d worker%s)\n",
+                 "attempts), %d cancelled, %zu followed again\n",
+                 r.requeued, r.failed, r.cancelled, r.reattach.size());
+  if (r.left_elsewhere)
+    std::fprintf(stderr,
+                 "brisance serve: %d job(s) still run under another executor (Slurm); left alone: "
+                 "start the service with that executor to follow them\n",
+                 r.left_elsewhere);
+  std::printf("brisance serve: listening on http://%s:%d (db %s, %d worker%s, executor %s)\n",
               options.host.c_str(), port, options.db_path.c_str(), options.workers,
-              options.workers == 1 ? "" : "s");
+              options.workers == 1 ? "" : "s", options.executor.kind.c_str());
   std::fflush(stdout);
 
   int sig = 0;

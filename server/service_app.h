@@ -11,6 +11,7 @@
 #include "server/fit_service.h"
 #include "server/http/http_server.h"
 #include "server/http/router.h"
+#include "server/executors/make_executor.h"
 #include "server/instance_lock.h"
 #include "server/job_service.h"
 #include "server/routes.h"
@@ -40,6 +41,8 @@ struct ServeOptions {
   double shutdown_grace_s = 10;    ///< SIGTERM: how long running jobs may take to finish
   int max_attempts = 3;            ///< runs interrupted by a dying process before "failed"
   double progress_save_interval_s = 1.0;
+  /// Where jobs run: `local` child processes by default (make_executor.h).
+  ExecutorOptions executor;
 };
 
 class ServiceApp {
@@ -68,6 +71,7 @@ class ServiceApp {
   EngineHooks engine_;
   std::unique_ptr<InstanceLock> lock_;
   std::unique_ptr<Store> store_;
+  std::unique_ptr<Executor> executor_;
   std::unique_ptr<WorkerPool> workers_;
   std::unique_ptr<JobService> service_;
   std::unique_ptr<FitRunner> fit_runner_;

@@ -65,6 +65,11 @@ CREATE TABLE results (
 CREATE INDEX results_by_scene_alpha ON results (scene_kind, alpha);
 CREATE INDEX results_by_alpha ON results (alpha);
 )SQL",
+      // Version 3: where each job's latest run ran, and the executor's handle of it.
+      R"SQL(
+ALTER TABLE jobs ADD COLUMN executor TEXT;
+ALTER TABLE jobs ADD COLUMN executor_ref TEXT;
+)SQL",
   };
   return m;
 }
@@ -72,7 +77,7 @@ CREATE INDEX results_by_alpha ON results (alpha);
 constexpr const char* kJobColumns =
     "id, name, spec_json, spec_hash, scene_kind, idempotency_key, state, attempts, "
     "cancel_requested, progress, simulated_us, t_end_us, eta_s, particle_steps_per_s, error, "
-    "partial_json IS NOT NULL, created_at, started_at, finished_at, run_s";
+    "partial_json IS NOT NULL, created_at, started_at, finished_at, run_s, executor, executor_ref";
 
 JobRecord read_job(const Statement& s) {
   JobRecord j;
@@ -96,6 +101,8 @@ JobRecord read_job(const Statement& s) {
   j.started_at_s = s.opt_real(17);
   j.finished_at_s = s.opt_real(18);
   j.run_s = s.opt_real(19);
+  j.executor = s.opt_text(20);
+  j.executor_ref = s.opt_text(21);
   return j;
 }
 
@@ -230,18 +237,25 @@ std::vector<JobRecord> Store::list_jobs(std::optional<JobState> state, std::int6
   return out;
 }
 
-std::optional<JobRecord> Store::claim_next() {
+std::optional<JobRecord> Store::claim_next(const std::string& executor) {
   std::lock_guard lock(write_mutex_);
   auto s = writer_->prepare(
       std::string("UPDATE jobs SET state = 'running', attempts = attempts + 1, started_at = ?1, "
-                  "progress = 0, simulated_us = 0, eta_s = NULL "
+                  "progress = 0, simulated_us = 0, eta_s = NULL, executor = ?2, executor_ref = NULL "
                   "WHERE id = (SELECT id FROM jobs WHERE state = 'queued' ORDER BY id LIMIT 1) "
                   "RETURNING ") + kJobColumns);
-  s.bind(1, now_unix_s());
+  s.bind(1, now_unix_s()).bind(2, executor);
   if (!s.step()) return std::nullopt;
   JobRecord j = read_job(s);
   s.run();
   return j;
+}
+
+void Store::set_executor_ref(std::int64_t id, const std::string& ref) {
+  std::lock_guard lock(write_mutex_);
+  auto s = writer_->prepare("UPDATE jobs SET executor_ref = ?2 WHERE id = ?1 AND state = 'running'");
+  s.bind(1, id).bind(2, ref);
+  s.run();
 }
 
 void Store::save_progress(std::int64_t id, double progress, double simulated_us,
@@ -344,33 +358,47 @@ CancelOutcome Store::request_cancel(std::int64_t id) {
   return out;
 }
 
-RecoveryReport Store::recover_interrupted(int max_attempts) {
+RecoveryReport Store::recover_interrupted(int max_attempts, const std::string& reattaching_executor) {
   std::lock_guard lock(write_mutex_);
   Transaction tx(*writer_);
   RecoveryReport r;
   double now = now_unix_s();
+  // Runs with a stored handle are still going on elsewhere (Slurm): never touched here.
+  const char* kInterrupted = "state = 'running' AND executor_ref IS NULL";
   {
-    auto s = writer_->prepare(
+    auto s = writer_->prepare(select_jobs("WHERE state = 'running' AND executor_ref IS NOT NULL ORDER BY id"));
+    while (s.step()) {
+      JobRecord j = read_job(s);
+      if (!reattaching_executor.empty() && j.executor == reattaching_executor)
+        r.reattach.push_back(std::move(j));
+      else
+        ++r.left_elsewhere;
+    }
+  }
+  {
+    auto s = writer_->prepare(std::string(
         "UPDATE jobs SET state = 'cancelled', finished_at = ?1, "
-        "error = 'cancelled (the service stopped while the job was running)' "
-        "WHERE state = 'running' AND cancel_requested = 1");
+        "error = 'cancelled (the service stopped while the job was running)' WHERE ") +
+        kInterrupted + " AND cancel_requested = 1");
     s.bind(1, now);
     s.run();
     r.cancelled = writer_->changes();
   }
   {
-    auto s = writer_->prepare(
+    // Only an in-process run can have taken the service down with it.
+    auto s = writer_->prepare(std::string(
         "UPDATE jobs SET state = 'failed', finished_at = ?1, error = 'the service died while "
-        "this job was running, ' || attempts || ' times (limit ' || ?2 || '); not retried' "
-        "WHERE state = 'running' AND attempts >= ?2");
+        "this job was running inside it, ' || attempts || ' times (limit ' || ?2 || '); not retried' "
+        "WHERE ") + kInterrupted + " AND coalesce(executor, 'thread') = 'thread' AND attempts >= ?2");
     s.bind(1, now).bind(2, max_attempts);
     s.run();
     r.failed = writer_->changes();
   }
   {
-    auto s = writer_->prepare(
-        "UPDATE jobs SET state = 'queued', progress = 0, simulated_us = 0, eta_s = NULL "
-        "WHERE state = 'running'");
+    auto s = writer_->prepare(std::string(
+        "UPDATE jobs SET state = 'queued', progress = 0, simulated_us = 0, eta_s = NULL, "
+        "attempts = CASE WHEN coalesce(executor, 'thread') = 'thread' THEN attempts "
+        "ELSE max(attempts - 1, 0) END WHERE ") + kInterrupted);
     s.run();
     r.requeued = writer_->changes();
   }

@@ -46,6 +46,11 @@ struct RecoveryReport {
   int requeued = 0;
   int failed = 0;     ///< ran out of attempts
   int cancelled = 0;  ///< cancel had been requested before the crash
+  /// Still running under the executor that outlives the service: to be followed again.
+  std::vector<JobRecord> reattach;
+  /// Running under an executor that outlives the service, but not the one this service uses:
+  /// left alone (running them here would run them twice).
+  int left_elsewhere = 0;
 };
 
 class Store {
@@ -66,8 +71,10 @@ class Store {
   /// Jobs with id > after_id (ascending), optionally only in `state`.
   std::vector<JobRecord> list_jobs(std::optional<JobState> state, std::int64_t after_id, int limit);
 
-  /// Atomically moves the oldest queued job to running and counts the attempt.
-  std::optional<JobRecord> claim_next();
+  /// Atomically moves the oldest queued job to running under `executor` and counts the attempt.
+  std::optional<JobRecord> claim_next(const std::string& executor = "thread");
+  /// Records the executor's handle of a running job's run (e.g. the Slurm job id).
+  void set_executor_ref(std::int64_t id, const std::string& ref);
   void save_progress(std::int64_t id, double progress, double simulated_us,
                      std::optional<double> eta_s, std::optional<double> particle_steps_per_s);
   /// Stores the result row and marks the job succeeded, in one transaction. Returns false (and
@@ -82,9 +89,14 @@ class Store {
   /// queued → cancelled at once; running → cancel_requested (the worker stops it).
   CancelOutcome request_cancel(std::int64_t id);
 
-  /// At start-up: jobs left `running` by a dead process are re-queued, or failed once they
-  /// have used `max_attempts` attempts, or cancelled if cancel had been requested.
-  RecoveryReport recover_interrupted(int max_attempts);
+  /// At start-up, for jobs left `running` by a dead process:
+  /// - those with a handle from `reattaching_executor` (one whose runs outlive the service, i.e.
+  ///   Slurm) stay running and are returned in `reattach`; those with another executor's handle
+  ///   stay as they are (`left_elsewhere`);
+  /// - the rest are cancelled if cancel had been requested, else re-queued. A run in its own
+  ///   process or on Slurm gets its attempt back (the service's death was not its doing); an
+  ///   in-process ("thread") run does not, and after `max_attempts` such runs the job is failed.
+  RecoveryReport recover_interrupted(int max_attempts, const std::string& reattaching_executor = "");
 
   std::map<std::string, std::int64_t> count_by_state();
   std::int64_t count_queued();

@@ -119,6 +119,8 @@ nlohmann::json job_json(const JobStatus& st) {
                         {"timings", timings},
                         {"links", job_links(j.id)}};
   if (j.idempotency_key) out["idempotency_key"] = *j.idempotency_key;
+  if (j.executor) out["executor"] = *j.executor;
+  if (j.executor_ref) out["executor_ref"] = *j.executor_ref;
   return out;
 }
 

@@ -1,24 +1,27 @@
 #include "server/worker_pool.h"
 
+#include "server/service_log.h"
+
 #include <chrono>
 #include <cstdio>
 
 namespace brisance::server {
 
 namespace {
-using Clock = std::chrono::steady_clock;
-double seconds_since(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
-void log_line(const std::string& s) { std::fprintf(stderr, "brisance serve: %s\n", s.c_str()); }
+using Clock = SteadyClock;
 }  // namespace
 
-WorkerPool::WorkerPool(Store& store, RunFunction run, WorkerOptions options)
-    : store_(store), run_(std::move(run)), options_(options) {}
+WorkerPool::WorkerPool(Store& store, Executor& executor, WorkerOptions options)
+    : store_(store), executor_(executor), options_(options) {}
 
 WorkerPool::~WorkerPool() { shutdown(0); }
 
-void WorkerPool::start() {
+void WorkerPool::start(const std::vector<JobRecord>& reattach) {
+  for (const JobRecord& job : reattach) {
+    log_line("job " + std::to_string(job.id) + ": following its " + executor_.name() + " run " +
+             job.executor_ref.value_or("?") + " again");
+    threads_.emplace_back([this, job] { run_one(job); });
+  }
   for (int i = 0; i < options_.workers; ++i) threads_.emplace_back([this] { worker_loop(); });
 }
 
@@ -33,6 +36,7 @@ bool WorkerPool::cancel_running(std::int64_t id) {
   auto it = running_.find(id);
   if (it == running_.end()) return false;
   it->second->cancel = true;
+  it->second->halt = true;
   return true;
 }
 
@@ -53,10 +57,11 @@ void WorkerPool::shutdown(double grace_s) {
     std::unique_lock lock(mutex_);
     stopping_ = true;
     wake_.notify_all();
-    idle_.wait_for(lock, std::chrono::duration<double>(grace_s), [&] { return running_.empty(); });
+    if (!executor_.stops_at_once())
+      idle_.wait_for(lock, std::chrono::duration<double>(grace_s), [&] { return running_.empty(); });
     for (auto& [id, r] : running_) {
-      r->for_shutdown = true;
-      r->cancel = true;
+      r->stop = true;
+      r->halt = true;
     }
   }
   for (auto& t : threads_)
@@ -74,7 +79,7 @@ void WorkerPool::worker_loop() {
       }
       std::optional<JobRecord> job;
       try {
-        job = store_.claim_next();
+        job = store_.claim_next(executor_.name());
       } catch (const std::exception& e) {
         log_line(std::string("cannot claim a job: ") + e.what());
         break;
@@ -96,15 +101,17 @@ void WorkerPool::run_one(const JobRecord& job) {
     std::lock_guard lock(mutex_);
     running_[job.id] = running;
   }
-  // A DELETE may have landed between the claim and the registration above.
-  if (auto now = store_.find_job(job.id); now && now->cancel_requested) running->cancel = true;
+  // A DELETE may have landed between the claim and the registration above (or, for a job
+  // followed again after a restart, while no service ran).
+  if (auto now = store_.find_job(job.id); now && now->cancel_requested) running->cancel = running->halt = true;
 
-  RunControl control;
-  control.threads = options_.threads_per_job;
-  control.progress_interval_s = options_.cancel_check_interval_s;
-  control.cancel = &running->cancel;
+  ExecutionContext ctx;
+  ctx.threads = options_.threads_per_job;
+  ctx.cancel = &running->cancel;
+  ctx.stop = &running->stop;
+  ctx.halt = &running->halt;
   Clock::time_point last_save = Clock::now();
-  control.on_progress = [&](const Progress& p) {
+  ctx.on_progress = [&](const Progress& p) {
     {
       std::lock_guard lock(mutex_);
       running->live = {p.fraction, p.simulated_us, p.t_end_us, p.eta_s, p.particle_steps_per_s,
@@ -119,35 +126,44 @@ void WorkerPool::run_one(const JobRecord& job) {
       }
     }
   };
+  ctx.record_ref = [&](const std::string& ref) { store_.set_executor_ref(job.id, ref); };
 
   const Clock::time_point t0 = Clock::now();
+  const std::string tag = "job " + std::to_string(job.id) + ": ";
   // The outer try keeps a store failure while recording the outcome from ending the process;
-  // the job then stays `running` in the store and is re-queued at the next start.
+  // the job then stays `running` in the store and is recovered at the next start.
   try {
+    ExecutionOutcome out;
     try {
-      nlohmann::json spec = nlohmann::json::parse(job.spec_json);
-      nlohmann::json result = run_(spec, control);
-      if (!store_.finish_succeeded(job.id, result, seconds_since(t0)))
-        log_line("job " + std::to_string(job.id) + ": result not stored (job no longer running)");
-    } catch (const RunCancelled& e) {
-      if (running->for_shutdown)
-        store_.requeue_running(job.id);
-      else
-        store_.finish_unsuccessful(job.id, JobState::cancelled, std::string("cancelled: ") + e.what(),
-                                   e.result(), seconds_since(t0));
-    } catch (const RunFailure& e) {
-      store_.finish_unsuccessful(job.id, JobState::failed, e.what(), e.result(), seconds_since(t0));
-    } catch (const InputError& e) {
-      store_.finish_unsuccessful(job.id, JobState::failed,
-                                 "invalid job at " + e.pointer() + ": " + e.what(), nullptr,
-                                 seconds_since(t0));
+      out = executor_.run(job, ctx);
     } catch (const std::exception& e) {
-      store_.finish_unsuccessful(job.id, JobState::failed,
-                                 std::string("internal error: ") + e.what(), nullptr,
-                                 seconds_since(t0));
+      out = {ExecutionOutcome::Kind::failed, nullptr, std::string("internal error: ") + e.what()};
     }
+    using Kind = ExecutionOutcome::Kind;
+    std::optional<JobState> final_state;
+    switch (out.kind) {
+      case Kind::succeeded:
+        if (store_.finish_succeeded(job.id, out.result, seconds_since(t0)))
+          final_state = JobState::succeeded;
+        else
+          log_line(tag + "result not stored (job no longer running)");
+        break;
+      case Kind::failed:
+      case Kind::cancelled:
+        final_state = out.kind == Kind::failed ? JobState::failed : JobState::cancelled;
+        store_.finish_unsuccessful(job.id, *final_state, out.reason, out.result, seconds_since(t0));
+        break;
+      case Kind::requeue:
+        log_line(tag + out.reason);
+        store_.requeue_running(job.id);
+        break;
+      case Kind::detached:
+        log_line(tag + "left running (" + out.reason + ")");
+        break;
+    }
+    if (final_state) executor_.cleanup(job, *final_state);
   } catch (const std::exception& e) {
-    log_line("job " + std::to_string(job.id) + ": outcome not recorded: " + e.what());
+    log_line(tag + "outcome not recorded: " + e.what());
   }
   std::lock_guard lock(mutex_);
   running_.erase(job.id);

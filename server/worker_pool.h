@@ -1,7 +1,9 @@
 #pragma once
 // The queue's consumers: worker threads that claim queued jobs from the store (the store is the
 // queue, so nothing acknowledged lives only in memory), run them through the executor, store
-// progress periodically and the result at the end. HTTP handler threads never run simulations.
+// progress periodically and the outcome at the end. HTTP handler threads never run simulations.
+// Jobs an earlier service left running under an executor that outlives it (Slurm) get a thread
+// of their own that follows them again.
 #include <atomic>
 #include <condition_variable>
 #include <cstdint>
@@ -12,16 +14,15 @@
 #include <thread>
 #include <vector>
 
-#include "server/engine_hooks.h"
+#include "server/executors/executor.h"
 #include "server/store.h"
 
 namespace brisance::server {
 
 struct WorkerOptions {
   int workers = 1;
-  int threads_per_job = 0;            ///< RunControl::threads (0: OpenMP default)
+  int threads_per_job = 0;            ///< ExecutionContext::threads (0: OpenMP default)
   double progress_save_interval_s = 1.0;
-  double cancel_check_interval_s = 0.5;  ///< RunControl::progress_interval_s
   double idle_poll_s = 1.0;              ///< re-check the store even without a notification
 };
 
@@ -37,12 +38,16 @@ struct LiveProgress {
 
 class WorkerPool {
  public:
-  WorkerPool(Store& store, RunFunction run, WorkerOptions options);
+  WorkerPool(Store& store, Executor& executor, WorkerOptions options);
   ~WorkerPool();
   WorkerPool(const WorkerPool&) = delete;
   WorkerPool& operator=(const WorkerPool&) = delete;
 
-  void start();
+  /// Starts the workers, and one follower thread per job in `reattach` (running jobs with a
+  /// stored executor handle, from Store::recover_interrupted).
+  void start(const std::vector<JobRecord>& reattach = {});
+  /// Throws InputError when this pool's executor cannot run the validated job.
+  void check_runnable(const nlohmann::json& validated_job) const { executor_.check(validated_job); }
   /// A job was queued: wake one idle worker.
   void notify();
   /// Asks the running job `id` to stop at its next check; false if it does not run here.
@@ -50,21 +55,24 @@ class WorkerPool {
   std::optional<LiveProgress> live_progress(std::int64_t id);
   int running_count();
 
-  /// Stops claiming; waits up to `grace_s` for running jobs, then stops them and puts them back
-  /// in the queue (without spending an attempt); joins the threads.
+  /// Stops claiming; waits up to `grace_s` for running jobs (at once when the executor
+  /// stops_at_once: it bounds the stop by the grace itself), then asks the executor to stop them:
+  /// they go back in the queue without spending an attempt (or, under Slurm, keep running for
+  /// the next service to follow); joins the threads.
   void shutdown(double grace_s);
 
  private:
   struct Running {
     std::atomic<bool> cancel{false};
-    bool for_shutdown = false;
+    std::atomic<bool> stop{false};
+    std::atomic<bool> halt{false};  ///< cancel || stop
     LiveProgress live;
   };
   void worker_loop();
   void run_one(const JobRecord& job);
 
   Store& store_;
-  RunFunction run_;
+  Executor& executor_;
   WorkerOptions options_;
   std::vector<std::thread> threads_;
   std::mutex mutex_;

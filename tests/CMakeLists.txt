@@ -6,7 +6,7 @@ include(GoogleTest)
 # "Hostile" (the service under misbehaving clients) carry the label `hostile` and stay in the
 # default run (`ctest -L hostile` runs them alone).
 function(brisance_test_dir dir)
-  cmake_parse_arguments(A "" "" "DEPS" ${ARGN})
+  cmake_parse_arguments(A "" "" "DEPS;LABELS" ${ARGN})
   file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.cpp)
   if(NOT srcs)
     return()
@@ -15,8 +15,12 @@ function(brisance_test_dir dir)
   target_link_libraries(test_${dir} PRIVATE ${A_DEPS} GTest::gtest GTest::gtest_main GTest::gmock)
   target_compile_definitions(test_${dir} PRIVATE
     BRISANCE_SOURCE_DIR="${PROJECT_SOURCE_DIR}" BRISANCE_BINARY="$<TARGET_FILE:brisance>")
+  set(labels)
+  if(A_LABELS)
+    set(labels LABELS ${A_LABELS})
+  endif()
   gtest_discover_tests(test_${dir} TEST_FILTER "-*Slow*:*Hostile*" DISCOVERY_TIMEOUT 60
-                       PROPERTIES ENVIRONMENT "OMP_WAIT_POLICY=passive" TIMEOUT 600)
+                       PROPERTIES ${labels} ENVIRONMENT "OMP_WAIT_POLICY=passive" TIMEOUT 600)
   gtest_discover_tests(test_${dir} TEST_FILTER "*Hostile*-*Slow*" DISCOVERY_TIMEOUT 60
                        TEST_SUFFIX ".hostile" PROPERTIES LABELS hostile
                        ENVIRONMENT "OMP_WAIT_POLICY=passive" TIMEOUT 600)
@@ -35,8 +39,15 @@ brisance_test_dir(loads DEPS brisance_engine)
 brisance_test_dir(cli DEPS brisance_engine)
 brisance_test_dir(api DEPS brisance_engine)
 brisance_test_dir(server DEPS brisance_server PkgConfig::HTTPLIB)
+brisance_test_dir(executors DEPS brisance_server PkgConfig::HTTPLIB)
+# A one-node Slurm cluster started by the tests themselves (root, slurm-wlm, munge: see
+# deploy/install-deps.sh --with-slurm); label `slurm`. Without them they skip with the reason.
+brisance_test_dir(slurm DEPS brisance_server PkgConfig::HTTPLIB LABELS slurm)
+# `cmake --install` of this build into a temporary prefix, and a run of what it installed.
+brisance_test_dir(install DEPS brisance_server)
+target_compile_definitions(test_install PRIVATE BRISANCE_BUILD_DIR="${PROJECT_BINARY_DIR}")
 # The CLI tests drive the real binary.
-foreach(t test_cli test_server)
+foreach(t test_cli test_server test_executors test_slurm test_install)
   if(TARGET ${t})
     add_dependencies(${t} brisance)
   endif()

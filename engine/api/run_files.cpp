@@ -1,5 +1,7 @@
 #include "engine/api/run_files.h"
 
+#include <fstream>
+
 #include "engine/io/atomic_file.h"
 
 namespace brisance::run_files {
@@ -24,6 +26,23 @@ void write_progress(const fs::path& dir, const nlohmann::json& progress) {
   AtomicFile f(dir / kProgress);
   f.write(progress.dump(2) + "\n");
   f.commit(false);
+}
+
+std::optional<Progress> read_progress(const fs::path& dir) {
+  std::ifstream in(dir / kProgress);
+  if (!in) return std::nullopt;
+  const nlohmann::json doc = nlohmann::json::parse(in, nullptr, false);
+  if (!doc.is_object()) return std::nullopt;
+  Progress p;
+  p.fraction = doc.value("fraction", 0.0);
+  p.simulated_us = doc.value("simulated_us", 0.0);
+  p.t_end_us = doc.value("t_end_us", 0.0);
+  p.eta_s = doc.value("eta_s", 0.0);
+  p.particle_steps_per_s = doc.value("particle_steps_per_s", 0.0);
+  p.broken_beams = doc.value("broken_beams", std::uint64_t{0});
+  p.step = doc.value("step", std::uint64_t{0});
+  p.replica = doc.value("replica", 0);
+  return p;
 }
 
 }  // namespace brisance::run_files

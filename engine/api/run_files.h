@@ -9,8 +9,11 @@
 //   snapshots.pvd, vtk/step_<n>.vtp   VTK snapshots (engine/io/vtk_writer.h)
 #include <cstddef>
 #include <filesystem>
+#include <optional>
 
 #include <nlohmann/json.hpp>
+
+#include "engine/api/run_job.h"
 
 namespace brisance::run_files {
 
@@ -33,5 +36,9 @@ std::size_t clear_outputs(const std::filesystem::path& dir);
 /// "written_utc"} or null}. Written atomically without fsync (a reader sees the old report or
 /// the new one; a crash may lose the last second's).
 void write_progress(const std::filesystem::path& dir, const nlohmann::json& progress);
+
+/// The progress last written to `dir` (for a watcher outside the run's process: the job
+/// service's executors), or nullopt when there is none yet or it cannot be read.
+std::optional<Progress> read_progress(const std::filesystem::path& dir);
 
 }  // namespace brisance::run_files

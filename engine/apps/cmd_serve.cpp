@@ -21,9 +21,29 @@ The job service: submit jobs with curl, watch them, query stored results (README
   --db FILE            SQLite database (created if missing; WAL mode)
   --host ADDR          address to listen on (default 127.0.0.1: loopback only)
   --port N             TCP port, 0 = any free port (default 8080)
-  --workers N          simulations run at the same time (default 1; 0 stores jobs
+  --workers N          jobs run at the same time (default 1; with --executor slurm:
+                       jobs handed to Slurm at a time, default 16; 0 stores jobs
                        without running them, e.g. for benchmarks)
-  --threads N          OpenMP threads per simulation (default 0 = OpenMP default)
+  --threads N          OpenMP threads per job (default 0 = OpenMP default; under
+                       Slurm 1); a job's resources.threads_per_rank overrides it
+  --executor E         where jobs run (default local):
+                         local   each job in its own `brisance run` child process;
+                                 a crash or running out of memory
+                                 (limits.memory_fraction) fails that job only
+                         slurm   each job as an sbatch job; needs --spool on a file
+                                 system the compute nodes share
+                         thread  inside this process (no isolation)
+  --spool DIR          the jobs' working folders, DIR/job-<id>/ (default DB.spool)
+  --keep-spool         keep the folders of succeeded and cancelled jobs (a failed
+                       job's folder is always kept: its stderr.txt explains it)
+  --partition P        slurm: the partition to submit to (default: the cluster's)
+  --sbatch-arg ARG     slurm: one more #SBATCH line, repeatable, e.g.
+                       --sbatch-arg=--account=rock --sbatch-arg=--qos=short
+  --srun-arg ARG       slurm: an srun option for jobs with resources.ranks > 1,
+                       repeatable (default --mpi=pmix: Open MPI's ranks need a PMI)
+  --poll S             slurm: seconds between squeue checks (default 5)
+  --run-binary PATH    the brisance that runs the jobs (default: this one; under
+                       Slurm it must be the same path on the compute nodes)
   --max-queue N        queued jobs accepted before POST /v1/jobs answers 503 (default 1000)
   --max-body BYTES     largest request body, counted while it arrives whatever the transfer
                        encoding; larger ones get 413 (default 1048576)
@@ -52,12 +72,16 @@ The job service: submit jobs with curl, watch them, query stored results (README
   --max-fit-rows N     rows a POST /v1/fits table may have (default 5000; 400 beyond)
   --fit-timeout S      wall seconds a fit may run before it is stopped (default 10; 422)
   --max-fits N         fits running at once (default 2; 503 + Retry-After beyond)
-  --grace S            on SIGTERM, seconds running jobs may take to finish before they are
-                       stopped and re-queued (default 10)
+  --grace S            on SIGTERM, seconds running jobs get before they are stopped and
+                       re-queued (default 10); with --executor local they are asked at
+                       once to stop (writing a checkpoint they resume from) and killed
+                       after S seconds; Slurm jobs keep running
   --help               this text
 
 Prints "listening on http://HOST:PORT" once ready. A job running when the process died is
-re-queued at the next start (after 3 interrupted attempts it is marked failed).
+re-queued at the next start without spending an attempt (with --executor thread, where the
+job may have been the cause, it is failed after 3 such attempts). Slurm jobs keep running
+while the service is down; the next start follows them again.
 )";
 // A count that may be written 1e12 (particle-steps are too many digits to type).
 double parse_amount(const char* option, const std::string& text, double lo, double hi) {
@@ -117,7 +141,7 @@ std::optional<std::string> service_token(const std::optional<std::string>& arg,
 int cmd_serve(int argc, char** argv) {
   server::ServeOptions o;
   std::optional<std::string> token_arg, token_file;
-  bool have_db = false;
+  bool have_db = false, have_workers = false, have_threads = false;
   for (int i = 1; i < argc; ++i) {
     std::string v;
     if (cli::is_help(argv[i])) {
@@ -133,9 +157,40 @@ int cmd_serve(int argc, char** argv) {
     } else if (cli::option_value(argc, argv, i, "--port", v)) {
       o.port = static_cast<int>(cli::parse_int("--port", v, 0, 65535));
     } else if (cli::option_value(argc, argv, i, "--workers", v)) {
-      o.workers = static_cast<int>(cli::parse_int("--workers", v, 0, 256));
+      o.workers = static_cast<int>(cli::parse_int("--workers", v, 0, 4096));
+      have_workers = true;
     } else if (cli::option_value(argc, argv, i, "--threads", v)) {
       o.threads_per_job = static_cast<int>(cli::parse_int("--threads", v, 0, 1024));
+      have_threads = true;
+    } else if (cli::option_value(argc, argv, i, "--executor", v)) {
+      BRISANCE_VERIFY(v == "local" || v == "slurm" || v == "thread", "--executor",
+                      "'" + v + "' is not one of local, slurm, thread");
+      o.executor.kind = v;
+    } else if (cli::option_value(argc, argv, i, "--spool", v)) {
+      BRISANCE_VERIFY(!v.empty(), "--spool", "needs a folder");
+      o.executor.spool = v;
+    } else if (std::string_view(argv[i]) == "--keep-spool") {
+      o.executor.keep_spool = true;
+    } else if (cli::option_value(argc, argv, i, "--partition", v)) {
+      BRISANCE_VERIFY(!v.empty(), "--partition", "needs a partition name");
+      o.executor.partition = v;
+    } else if (cli::option_value(argc, argv, i, "--sbatch-arg", v)) {
+      BRISANCE_VERIFY(v.rfind("--", 0) == 0 && v.find('\n') == std::string::npos, "--sbatch-arg",
+                      "'" + v + "' must be one sbatch option such as --account=NAME");
+      o.executor.sbatch_args.push_back(v);
+    } else if (cli::option_value(argc, argv, i, "--srun-arg", v)) {
+      BRISANCE_VERIFY(v.rfind("--", 0) == 0 && v.find('\n') == std::string::npos, "--srun-arg",
+                      "'" + v + "' must be one srun option such as --mpi=pmi2");
+      o.executor.srun_args.push_back(v);
+    } else if (cli::option_value(argc, argv, i, "--poll", v)) {
+      char* end = nullptr;
+      const double s = std::strtod(v.c_str(), &end);
+      BRISANCE_VERIFY(!v.empty() && *end == '\0' && s >= 0.1 && s <= 3600, "--poll",
+                      "'" + v + "' must be seconds from 0.1 to 3600");
+      o.executor.slurm_poll_s = s;
+    } else if (cli::option_value(argc, argv, i, "--run-binary", v)) {
+      BRISANCE_VERIFY(!v.empty(), "--run-binary", "needs a path");
+      o.executor.binary = v;
     } else if (cli::option_value(argc, argv, i, "--max-queue", v)) {
       o.max_queue = cli::parse_int("--max-queue", v, 1, 10'000'000);
     } else if (cli::option_value(argc, argv, i, "--max-body", v)) {
@@ -183,6 +238,14 @@ int cmd_serve(int argc, char** argv) {
   }
   BRISANCE_VERIFY(have_db, "--db", "is required: the SQLite file that holds jobs and results");
   o.token = service_token(token_arg, token_file);
+  if (o.executor.kind == "slurm") {
+    if (!have_workers) o.workers = 16;
+    if (!have_threads) o.threads_per_job = 1;
+  } else {
+    BRISANCE_VERIFY(o.executor.partition.empty() && o.executor.sbatch_args.empty() &&
+                        o.executor.srun_args.empty(),
+                    "--partition", "--sbatch-arg and --srun-arg apply to --executor slurm only");
+  }
   try {
     return server::run_service(o);
   } catch (const InputError&) {

@@ -52,7 +52,8 @@ int dispatch(int argc, char** argv) {
     return 0;
   }
   if (command == "--version" || command == "version") {
-    std::printf("brisance %s (git %s)\n", version(), git_commit());
+    // "MPI" only in a build that splits runs over ranks: the job service checks for it.
+    std::printf("brisance %s (git %s%s)\n", version(), git_commit(), BRISANCE_MPI ? ", MPI" : "");
     return 0;
   }
   // Sub-commands see argv[0] = their own name.

@@ -127,7 +127,9 @@ TEST(ServiceCrash, KillNineWhileRunningThenRestartCompletesWithExactlyOneResult)
   }, std::chrono::seconds(300)));
   json st = get_json(c, "/v1/jobs/" + std::to_string(id));
   EXPECT_EQ(st["state"], "succeeded") << st.dump();
-  EXPECT_EQ(st["attempts"], 2);
+  // The run was a child process: the service's death was not its doing, so the attempt it
+  // lost is given back.
+  EXPECT_EQ(st["attempts"], 1);
   std::cout << "[restart] job " << id << " " << st["state"] << " after attempt " << st["attempts"]
             << ", second run " << st["timings"]["run_s"] << " s\n";
   json q = get_json(c, "/v1/results?name=crash-test");

@@ -96,6 +96,7 @@ class TestServer {
     o.workers = 1;
     o.shutdown_grace_s = 0;
     o.progress_save_interval_s = 0.05;
+    o.executor.kind = "thread";  // the stand-in run function runs in this process
     if (tweak) tweak(o);
     app_ = std::make_unique<ServiceApp>(o, std::move(hooks));
     port_ = app_->start();
