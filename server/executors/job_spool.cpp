@@ -77,6 +77,17 @@ fs::path JobSpool::run_dir(std::int64_t id) const { return job_dir(id) / "run"; 
 fs::path JobSpool::prepare(std::int64_t id, const std::string& spec_json) const {
   const fs::path dir = job_dir(id);
   fs::create_directories(dir);
+  // The folder of another job with this id (a database started over on the same spool): its
+  // run's checkpoint and result are not this job's to resume or store.
+  std::ifstream old(dir / "spec.json");
+  if (old) {
+    std::stringstream text;
+    text << old.rdbuf();
+    if (text.str() != spec_json + "\n") {
+      std::error_code ec;
+      fs::remove_all(run_dir(id), ec);
+    }
+  }
   write_file_atomic(dir / "spec.json", spec_json + "\n");
   return dir;
 }

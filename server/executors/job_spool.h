@@ -26,7 +26,8 @@ class JobSpool {
   std::filesystem::path job_dir(std::int64_t id) const;
   /// The run's --out folder, job_dir/run.
   std::filesystem::path run_dir(std::int64_t id) const;
-  /// Creates the job's folder and writes spec.json (atomically); returns the folder.
+  /// Creates the job's folder and writes spec.json (atomically); returns the folder. A folder
+  /// that held another spec loses its run folder first (nothing of it is resumed).
   std::filesystem::path prepare(std::int64_t id, const std::string& spec_json) const;
 
   /// result.json of the job's folder when it is a succeeded run of exactly this job

@@ -46,6 +46,9 @@ std::vector<std::string> LocalExecutor::command(const JobRecord& job, const nloh
   }
   argv.insert(argv.end(), {options_.binary.string(), "run", (dir / "spec.json").string(), "--out",
                            spool_.run_dir(job.id).string(), "--quiet", "--no-snapshots"});
+  // A re-queued job continues from the checkpoint its stopped run left (run.checkpoint_every_us,
+  // or the one written on SIGTERM); checkpoints need one process.
+  if (r.ranks == 1) argv.push_back("--resume");
   if (const int t = r.threads(threads); t > 0) {
     argv.push_back("--threads");
     argv.push_back(std::to_string(t));
@@ -100,7 +103,7 @@ ExecutionOutcome LocalExecutor::run(const JobRecord& job, const ExecutionContext
     }
     const bool asked = ending.cancel_sent || ending.stop_sent;
     if (!asked && ctx.cancel && ctx.cancel->load()) {
-      child.signal(SIGINT);
+      child.signal(SIGUSR1);  // brisance run: cancel without a checkpoint, partial result
       ending.cancel_sent = true;
     } else if (!asked && ctx.stop && ctx.stop->load()) {
       child.signal(SIGTERM);

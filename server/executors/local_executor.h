@@ -1,9 +1,10 @@
 #pragma once
-// `local`: each job runs as its own child process, `brisance run spec.json --out SPOOL/job-<id>`,
-// so a crash, a signal or running out of memory ends that job and not the service. Progress
-// comes from the child's progress.json; DELETE sends SIGINT, a stopping service SIGTERM (the run
-// writes a checkpoint and the job is re-queued); the exit status, stderr and result.json give
-// the job's state and reason (run_ending.h).
+// `local`: each job runs as its own child process, `brisance run spec.json --out
+// SPOOL/job-<id>/run --resume`, so a crash, a signal or running out of memory ends that job and
+// not the service. Progress comes from the child's progress.json; DELETE sends SIGUSR1 (cancel,
+// partial result), a stopping service SIGTERM (the run writes a checkpoint, the job is re-queued
+// and its next run continues from it); the exit status, stderr and result.json give the job's
+// state and reason (run_ending.h).
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -18,7 +19,7 @@ struct LocalExecutorOptions {
   std::filesystem::path spool;
   bool keep_spool = false;       ///< keep the folders of succeeded and cancelled jobs too
   double poll_s = 0.2;           ///< how often progress, cancel and stop are looked at
-  double cancel_kill_after_s = 2;  ///< a child still running this long after SIGINT (DELETE) is killed
+  double cancel_kill_after_s = 2;  ///< a child still running this long after SIGUSR1 (DELETE) is killed
   /// A stopping service: a child still running this long after SIGTERM (time to write its
   /// checkpoint) is killed; the service's --grace.
   double stop_kill_after_s = 10;

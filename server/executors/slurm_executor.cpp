@@ -130,6 +130,8 @@ std::string SlurmExecutor::submit(const JobRecord& job, const nlohmann::json& sp
   in.partition = options_.partition;
   in.sbatch_args = options_.sbatch_args;
   in.srun_args = options_.srun_args;
+  // A Slurm requeue (preemption, node failure) or a resubmission continues from the checkpoint.
+  if (res.ranks == 1) in.run_args.push_back("--resume");
   if (spec.contains("/limits/memory_fraction"_json_pointer))
     in.memory_fraction = spec["limits"]["memory_fraction"].get<double>();
   const auto script = spool_.job_dir(job.id) / "run.sh";
@@ -211,11 +213,11 @@ ExecutionOutcome SlurmExecutor::run(const JobRecord& job, const ExecutionContext
           ctx.on_progress(*p);
         }
       if (ctx.cancel && ctx.cancel->load() && !ending.cancel_sent) {
-        // A running job gets SIGINT and stops cleanly (partial result); a pending one is removed.
+        // A running job gets SIGUSR1 (brisance run: cancel, partial result); a pending one is removed.
         if (*state == "PENDING")
           run_command({"scancel", slurm_id}, options_.command_timeout_s);
         else
-          run_command({"scancel", "--signal=INT", "--full", slurm_id}, options_.command_timeout_s);
+          run_command({"scancel", "--signal=USR1", "--full", slurm_id}, options_.command_timeout_s);
         ending.cancel_sent = true;
         cancel_at = Clock::now();
         log_line(tag + "cancel: scancel Slurm job " + slurm_id);

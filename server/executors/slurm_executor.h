@@ -1,8 +1,8 @@
 #pragma once
 // `slurm`: each job becomes one sbatch job (slurm_script.h) running `brisance run` in its spool
 // folder, which must be on a file system the compute nodes share. The service follows it with
-// squeue, reads progress.json while it runs, cancels it with scancel (SIGINT first, so the run
-// stops cleanly), and once Slurm is done with it takes the final state from sacct (or scontrol
+// squeue, reads progress.json while it runs, cancels it with scancel (SIGUSR1 first, so the run
+// stops cleanly with its partial result), and once Slurm is done with it takes the final state from sacct (or scontrol
 // when there is no accounting) and the result from result.json. The Slurm job id is stored as
 // the run's handle: a service that stops leaves the job running and the next one follows it.
 #include <filesystem>

@@ -28,13 +28,20 @@ case "$name" in
     ls /proc/$$/fd > "$dir/fds.txt"
     exit 7 ;;
   sleep)
-    # Waits for a signal like a real run: SIGINT/SIGTERM → exit 4 (a checkpoint written).
+    # Waits for a signal like a real run: SIGINT/SIGTERM → exit 4 (a checkpoint written),
+    # SIGUSR1 → cancelled with a partial result, exit 3.
     trap 'echo "stopped by signal" >&2; exit 4' INT TERM
+    cancelled() {
+      echo '{"status":"cancelled","error":"cancelled"}' > "$dir/result.json"
+      echo "run cancelled" >&2
+      exit 3
+    }
+    trap cancelled USR1
     echo '{"fraction":0.5,"simulated_us":1,"t_end_us":2,"eta_s":1,"step":7}' > "$dir/progress.json"
     for i in $(seq 1 600); do sleep 0.05; done
     exit 0 ;;
   stubborn)
-    trap '' INT TERM
+    trap '' INT TERM USR1
     echo '{"fraction":0.5,"step":1}' > "$dir/progress.json"
     for i in $(seq 1 600); do sleep 0.05; done
     exit 0 ;;

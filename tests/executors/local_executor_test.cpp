@@ -91,8 +91,10 @@ TEST(LocalExecutor, CancelStopsTheChildAndKeepsItsPartialResult) {
   cancel_to_end_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   EXPECT_EQ(kind_name(out.kind), std::string("cancelled")) << out.reason;
   EXPECT_TRUE(out.result.is_object()) << "the run's partial result.json";
+  // Cancelled, not interrupted: the child got the cancel signal, not the checkpoint-and-stop one.
+  EXPECT_EQ(out.result.value("status", ""), "cancelled") << out.result.dump().substr(0, 300);
   EXPECT_LT(cancel_to_end_s, 10);
-  std::cout << "[cancel] the child stopped " << cancel_to_end_s << " s after SIGINT\n";
+  std::cout << "[cancel] the child stopped " << cancel_to_end_s << " s after SIGUSR1\n";
 }
 
 TEST(LocalExecutor, AStoppingServiceRequeuesTheJob) {
@@ -127,7 +129,7 @@ TEST(LocalExecutor, RanksRunUnderMpirunToTheBitsOfOneProcess) {
   if (!runs_mpi(BRISANCE_BINARY)) GTEST_SKIP() << BRISANCE_BINARY << " is built without MPI";
   ScratchDir d;
   LocalExecutor ex(options(d));
-  json job = box_job("local-ranks", 1.0, 5.0);
+  json job = box_job("local-ranks", 2.2, 1.0);  // ≥ 2 particle blocks: one a rank
   TestContext one;
   ExecutionOutcome single = ex.run(claimed(70, job), one.make());
   ASSERT_EQ(kind_name(single.kind), std::string("succeeded")) << single.reason;

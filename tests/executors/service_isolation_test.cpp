@@ -1,15 +1,19 @@
 // `brisance serve` with the default local executor, as a process: a crashing job fails alone
-// while the service goes on, and a child does not outlive a service killed with SIGKILL.
+// while the service goes on, a child does not outlive a service killed with SIGKILL, and a job
+// whose service and child both died resumes from its checkpoint to the uninterrupted bits.
 #include <signal.h>
 
 #include <chrono>
+#include <fstream>
 #include <iostream>
+#include <sstream>
 #include <thread>
 
 #include <httplib.h>
 
 #include "../server/server_process.h"
 #include "executor_test_support.h"
+#include "server/executors/child_process.h"
 
 namespace brisance::server {
 namespace {
@@ -126,6 +130,85 @@ TEST(ServiceIsolation, SigtermStopsAChildThatIgnoresItWithinTheGrace) {
   EXPECT_EQ(st.value("state", ""), "queued") << st.dump();
   EXPECT_EQ(st.value("attempts", -1), 0);
   std::cout << "[stop] SIGTERM to the service with a child ignoring it: exited after " << s << " s (--grace 1)\n";
+}
+
+
+json read_json(const std::filesystem::path& f) {
+  std::ifstream in(f);
+  return in ? json::parse(in, nullptr, false) : json();
+}
+
+TEST(ServiceIsolation, AJobWhoseServiceAndChildDiedResumesFromItsCheckpointToTheSameBits) {
+  ScratchDir d;
+  json job = box_job("resumed", 1.0, 30.0);
+  job["run"]["checkpoint_every_us"] = 10.0;
+  job["run"]["progress_interval_s"] = 0.05;
+  // The uninterrupted run, by the CLI the local executor runs.
+  {
+    std::ofstream(d.path / "job.json") << job.dump();
+    const CommandResult ref = run_command({BRISANCE_BINARY, "run", (d.path / "job.json").string(), "--out",
+                                           (d.path / "ref").string(), "--quiet", "--threads", "1"}, 600);
+    ASSERT_EQ(ref.exit_code, 0) << ref.err;
+  }
+  const std::string want = read_json(d.path / "ref" / "result.json").value("state_hash", "");
+  ASSERT_FALSE(want.empty());
+
+  const std::string db = (d.path / "s.db").string();
+  std::int64_t id = 0;
+  std::filesystem::path job_dir, run_dir;
+  std::uint64_t checkpoint_step = 0;
+  {
+    ServerProcess srv(db, (d.path / "serve1.log").string());
+    ASSERT_GT(srv.port(), 0);
+    httplib::Client c("127.0.0.1", srv.port());
+    c.set_read_timeout(30);
+    id = submit(c, job);
+    job_dir = std::filesystem::path(db + ".spool") / ("job-" + std::to_string(id));
+    run_dir = job_dir / "run";
+    // Wait for the run's first scheduled checkpoint (progress.json names it).
+    const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(300);
+    json progress;
+    while (std::chrono::steady_clock::now() < end) {
+      progress = read_json(run_dir / "progress.json");
+      if (progress.is_object() && progress["checkpoint"].is_object()) break;
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    ASSERT_TRUE(progress.is_object() && progress["checkpoint"].is_object()) << progress.dump();
+    ASSERT_EQ(progress.value("status", ""), "running") << "the run ended before it could be killed";
+    const std::vector<pid_t> children = processes_in(job_dir);
+    ASSERT_FALSE(children.empty());
+    // A crash of the whole machine, as far as the job can tell: the child is frozen so that it
+    // cannot write a checkpoint on the SIGTERM its dying parent sends, then both are killed.
+    for (pid_t p : children) ::kill(p, SIGSTOP);
+    ASSERT_NE(srv.signal_and_wait(SIGKILL, std::chrono::seconds(10)), -1);
+    for (pid_t p : children) ::kill(p, SIGKILL);
+    const auto t0 = std::chrono::steady_clock::now();
+    while (!processes_in(job_dir).empty() && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(10))
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    ASSERT_TRUE(processes_in(job_dir).empty());
+    checkpoint_step = read_json(run_dir / "progress.json")["checkpoint"].value("step", std::uint64_t{0});
+    ASSERT_GT(checkpoint_step, 0u);
+    ASSERT_TRUE(std::filesystem::exists(run_dir / "checkpoint.bin"));
+  }
+  ServerProcess again(db, (d.path / "serve2.log").string(), {"--keep-spool"});  // for its log.txt
+  ASSERT_GT(again.port(), 0);
+  httplib::Client c("127.0.0.1", again.port());
+  c.set_read_timeout(30);
+  const json st = wait_final(c, id, 600);
+  ASSERT_EQ(st.value("state", ""), "succeeded") << st.dump() << "\n" << again.log();
+  EXPECT_EQ(st.value("attempts", -1), 1) << "the restart must not spend an attempt";
+  auto r = c.Get(("/v1/jobs/" + std::to_string(id) + "/result").c_str());
+  ASSERT_TRUE(r && r->status == 200);
+  const json result = json::parse(r->body);
+  EXPECT_EQ(result.value("state_hash", ""), want);
+  // It continued (the log says so), rather than starting over.
+  std::ifstream log_file(run_dir / "log.txt");
+  std::stringstream log;
+  log << log_file.rdbuf();
+  EXPECT_NE(log.str().find("resuming replica 1/1 at step " + std::to_string(checkpoint_step)), std::string::npos)
+      << log.str();
+  std::cout << "[resume] service and child killed after the checkpoint at step " << checkpoint_step
+            << "; resumed to state_hash " << result.value("state_hash", "") << " (uninterrupted " << want << ")\n";
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 // job runs through sbatch to a stored result, a running job is cancelled, and a Slurm job keeps
 // running through a killed and a stopped service and is stored once by the next one.
 #include <chrono>
+#include <cstdlib>
 #include <fstream>
 #include <iostream>
 #include <sstream>
@@ -24,7 +25,12 @@ using nlohmann::json;
 class SlurmService : public ::testing::Test {
  protected:
   void SetUp() override {
-    if (std::string why = SlurmCluster::unavailable(); !why.empty()) GTEST_SKIP() << "no Slurm here: " << why;
+    if (std::string why = SlurmCluster::unavailable(); !why.empty()) {
+      // CI sets BRISANCE_REQUIRE_SLURM=1: there a missing cluster is a failure, not a skip.
+      if (const char* r = std::getenv("BRISANCE_REQUIRE_SLURM"); r && std::string(r) == "1")
+        FAIL() << "BRISANCE_REQUIRE_SLURM=1 but no Slurm here: " << why;
+      GTEST_SKIP() << "no Slurm here: " << why;
+    }
     cluster_ = std::make_unique<SlurmCluster>();
     ASSERT_TRUE(cluster_->ready()) << "the one-node cluster did not come up:\n" << cluster_->diagnostics();
     db_ = (cluster_->dir() / "jobs.db").string();
