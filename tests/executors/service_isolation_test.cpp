@@ -138,7 +138,10 @@ json read_json(const std::filesystem::path& f) {
   return in ? json::parse(in, nullptr, false) : json();
 }
 
-TEST(ServiceIsolation, AJobWhoseServiceAndChildDiedResumesFromItsCheckpointToTheSameBits) {
+/// Runs a job under a service, ends that service (`machine_crash`: service and child killed at
+/// once, so only the scheduled checkpoint survives; else SIGTERM, so the child writes one more),
+/// restarts it, and checks the job continues from the checkpoint to the uninterrupted bits.
+void resume_after_the_service_ends(bool machine_crash) {
   ScratchDir d;
   json job = box_job("resumed", 1.0, 30.0);
   job["run"]["checkpoint_every_us"] = 10.0;
@@ -158,7 +161,7 @@ TEST(ServiceIsolation, AJobWhoseServiceAndChildDiedResumesFromItsCheckpointToThe
   std::filesystem::path job_dir, run_dir;
   std::uint64_t checkpoint_step = 0;
   {
-    ServerProcess srv(db, (d.path / "serve1.log").string());
+    ServerProcess srv(db, (d.path / "serve1.log").string(), {"--grace", "30"});
     ASSERT_GT(srv.port(), 0);
     httplib::Client c("127.0.0.1", srv.port());
     c.set_read_timeout(30);
@@ -177,11 +180,16 @@ TEST(ServiceIsolation, AJobWhoseServiceAndChildDiedResumesFromItsCheckpointToThe
     ASSERT_EQ(progress.value("status", ""), "running") << "the run ended before it could be killed";
     const std::vector<pid_t> children = processes_in(job_dir);
     ASSERT_FALSE(children.empty());
-    // A crash of the whole machine, as far as the job can tell: the child is frozen so that it
-    // cannot write a checkpoint on the SIGTERM its dying parent sends, then both are killed.
-    for (pid_t p : children) ::kill(p, SIGSTOP);
-    ASSERT_NE(srv.signal_and_wait(SIGKILL, std::chrono::seconds(10)), -1);
-    for (pid_t p : children) ::kill(p, SIGKILL);
+    if (machine_crash) {
+      // As far as the job can tell, the machine died: the child is frozen so that it cannot write
+      // a checkpoint on the SIGTERM its dying parent sends, then both are killed.
+      for (pid_t p : children) ::kill(p, SIGSTOP);
+      ASSERT_NE(srv.signal_and_wait(SIGKILL, std::chrono::seconds(10)), -1);
+      for (pid_t p : children) ::kill(p, SIGKILL);
+    } else {
+      ASSERT_NE(srv.signal_and_wait(SIGTERM, std::chrono::seconds(60)), -1);
+      EXPECT_EQ(read_json(run_dir / "progress.json").value("status", ""), "interrupted");
+    }
     const auto t0 = std::chrono::steady_clock::now();
     while (!processes_in(job_dir).empty() && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(10))
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
@@ -207,8 +215,17 @@ TEST(ServiceIsolation, AJobWhoseServiceAndChildDiedResumesFromItsCheckpointToThe
   log << log_file.rdbuf();
   EXPECT_NE(log.str().find("resuming replica 1/1 at step " + std::to_string(checkpoint_step)), std::string::npos)
       << log.str();
-  std::cout << "[resume] service and child killed after the checkpoint at step " << checkpoint_step
+  std::cout << "[resume] " << (machine_crash ? "service and child killed" : "service stopped (SIGTERM)")
+            << ", checkpoint at step " << checkpoint_step
             << "; resumed to state_hash " << result.value("state_hash", "") << " (uninterrupted " << want << ")\n";
+}
+
+TEST(ServiceIsolation, AJobWhoseServiceAndChildDiedResumesFromItsCheckpointToTheSameBits) {
+  resume_after_the_service_ends(true);
+}
+
+TEST(ServiceIsolation, AJobOfAStoppedServiceResumesFromTheCheckpointItsChildWroteOnSigterm) {
+  resume_after_the_service_ends(false);
 }
 
 }  // namespace
