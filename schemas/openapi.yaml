@@ -228,7 +228,10 @@ paths:
         - {name: kind, in: query, description: Overrides the Content-Type guess., schema: {type: string, enum: [sieve, ns]}}
         - {name: fine, in: query, description: 'Fine region window LO:HI (mm; in s for n(s) input).', schema: {type: string, example: '0.04:0.5'}}
         - {name: inter, in: query, description: 'Intermediate region window LO:HI.', schema: {type: string}}
-        - {name: x_min_mm, in: query, schema: {type: number, exclusiveMinimum: true, minimum: 0}}
+        - {name: regions, in: query, description: '1 (one power law), 2 (fine and intermediate; default), 3 (also the boulders); as brisance fit --regions.', schema: {type: integer, enum: [1, 2, 3]}}
+        - {name: table_e, in: query, description: 'Sieving tables only: where an automatic break may end the fine region first, LO:HI in mm (default 0.25:2, the thesis''s Table E range), or none.', schema: {type: string, example: '0.25:2'}}
+        - {name: drop_row, in: query, description: 'Sieving tables only: leave out the row with this mesh (mm); repeat the parameter for several rows; echoed in sieve.dropped_rows.', style: form, explode: true, schema: {type: array, items: {type: number, exclusiveMinimum: true, minimum: 0}}}
+        - {name: x_min_mm, in: query, description: 'Sieving tables only: smallest mesh to use (smaller meshes dropped).', schema: {type: number, exclusiveMinimum: true, minimum: 0}}
         - {name: fit, in: query, schema: {type: string, enum: [auto, eq3_1, eq3_2, none]}}
       requestBody:
         required: true

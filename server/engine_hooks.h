@@ -8,6 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "engine/analysis/fit_api.h"
 #include "engine/api/run_job.h"
 #include "engine/api/work_estimate.h"
 
@@ -21,10 +22,12 @@ struct EngineHooks {
   std::function<nlohmann::json(const nlohmann::json& job)> validate;
   std::function<std::string(const nlohmann::json& job)> hash;
   RunFunction run;
-  /// Fits a sieving table (CSV text) or an n(s) table; `options` holds the POST /fits
-  /// parameters (fine_mm, inter_mm, x_min_mm, fit). Returns the `fit`/`regions` document.
-  std::function<nlohmann::json(const std::string& csv_text, const nlohmann::json& options)> fit_sieve;
-  std::function<nlohmann::json(const nlohmann::json& n_s, const nlohmann::json& options)> fit_ns;
+  /// Fits a sieving table (CSV text) or an n(s) table with the POST /v1/fits options.
+  /// Returns the `fit`/`regions` document.
+  std::function<nlohmann::json(const std::string& csv_text, const analysis::FitOptions& options)>
+      fit_sieve;
+  std::function<nlohmann::json(const nlohmann::json& n_s, const analysis::FitOptions& options)>
+      fit_ns;
   /// Particles the validated job's scene would hold, estimated without building it.
   std::function<std::uint64_t(const nlohmann::json& job)> estimate_particles;
   /// Particles, memory and particle-steps of the validated job (engine/api/work_estimate.h).

@@ -3,6 +3,7 @@
 #include <charconv>
 #include <cmath>
 
+#include "engine/analysis/fit_options.h"
 #include "engine/common/error.h"
 #include "server/api_error.h"
 #include "server/http/http_message.h"
@@ -14,23 +15,12 @@ namespace {
 
 using nlohmann::json;
 
-std::pair<double, double> parse_window(const std::string& key, const std::string& v) {
-  auto colon = v.find(':');
-  auto num = [&](std::string_view t) {
-    double x = 0;
-    auto [end, ec] = std::from_chars(t.data(), t.data() + t.size(), x);
-    if (t.empty() || ec != std::errc() || end != t.data() + t.size() || !std::isfinite(x) || x < 0)
-      throw ApiError(400, "invalid_parameter",
-                     key + "='" + v + "' must be LO:HI with numbers 0 <= LO < HI", key);
-    return x;
-  };
-  if (colon == std::string::npos)
-    throw ApiError(400, "invalid_parameter", key + "='" + v + "' must be LO:HI", key);
-  std::string_view sv(v);
-  double lo = num(sv.substr(0, colon)), hi = num(sv.substr(colon + 1));
-  if (!(lo < hi))
-    throw ApiError(400, "invalid_parameter", key + "='" + v + "' needs LO < HI", key);
-  return {lo, hi};
+// Query names that differ from the shared option names (kept from the first version of the API).
+std::string option_name(const std::string& key) {
+  if (key == "x_min_mm") return "x_min";
+  if (key == "fit") return "law";
+  if (key == "x_min" || key == "law") return "";  // the shared names, not the API's spellings
+  return key;
 }
 
 std::size_t data_rows(const std::string& csv) {
@@ -60,36 +50,26 @@ void check_rows(std::size_t rows, std::size_t max_rows, const char* pointer) {
 
 json FitService::fit(const std::string& body, const std::string& content_type,
                      const std::multimap<std::string, std::string>& params) {
-  json options = json::object();
+  analysis::FitOptions options;
   std::string kind;
   for (const auto& [k, v] : params) {
-    if (params.count(k) > 1)
+    if (params.count(k) > 1 && k != "drop_row")
       throw ApiError(400, "invalid_parameter", "query parameter " + k + " is given more than once", k);
-    if (k == "fine") {
-      auto w = parse_window(k, v);
-      options["fine_mm"] = {w.first, w.second};
-    } else if (k == "inter") {
-      auto w = parse_window(k, v);
-      options["inter_mm"] = {w.first, w.second};
-    } else if (k == "x_min_mm") {
-      double x = 0;
-      auto [end, ec] = std::from_chars(v.data(), v.data() + v.size(), x);
-      if (v.empty() || ec != std::errc() || end != v.data() + v.size() || !(x > 0) || !std::isfinite(x))
-        throw ApiError(400, "invalid_parameter", "x_min_mm='" + v + "' must be a number > 0", k);
-      options["x_min_mm"] = x;
-    } else if (k == "fit") {
-      if (v != "auto" && v != "eq3_1" && v != "eq3_2" && v != "none")
-        throw ApiError(400, "invalid_parameter",
-                       "fit='" + v + "' is not one of auto, eq3_1, eq3_2, none", k);
-      options["fit"] = v;
-    } else if (k == "kind") {
+    if (k == "kind") {
       if (v != "sieve" && v != "ns")
         throw ApiError(400, "invalid_parameter", "kind='" + v + "' is not one of sieve, ns", k);
       kind = v;
-    } else {
-      throw ApiError(400, "invalid_parameter",
-                     "unknown query parameter '" + k + "'; allowed: kind, fine, inter, x_min_mm, fit",
-                     k);
+      continue;
+    }
+    const std::string name = option_name(k);
+    try {
+      if (name.empty() || !analysis::set_fit_option(options, name, v, k))
+        throw ApiError(400, "invalid_parameter",
+                       "unknown query parameter '" + k +
+                           "'; allowed: kind, fine, inter, regions, table_e, drop_row, x_min_mm, fit",
+                       k);
+    } catch (const InputError& e) {
+      throw ApiError(400, "invalid_parameter", e.what(), k);
     }
   }
   const std::string type = media_type(content_type);
@@ -100,6 +80,11 @@ json FitService::fit(const std::string& body, const std::string& content_type,
                        "application/json ({\"n_s\": [[s, n], ...]})",
                    "Content-Type");
   if (kind.empty()) kind = type == "application/json" ? "ns" : "sieve";
+  if (kind == "ns")  // n(s) input has no meshes: sieve-only options are refused, not ignored
+    for (const char* only : {"drop_row", "x_min_mm", "table_e"})
+      if (params.count(only))
+        throw ApiError(400, "invalid_parameter",
+                       std::string(only) + " applies to sieving tables (kind=sieve) only", only);
   const std::size_t max_rows = runner_.limits().max_rows;
   try {
     if (kind == "sieve") {

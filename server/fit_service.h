@@ -18,8 +18,10 @@ class FitService {
   FitService(EngineHooks engine, FitRunner& runner) : engine_(std::move(engine)), runner_(runner) {}
 
   /// `content_type` picks the input kind unless the `kind` parameter does; options come from
-  /// the query parameters (kind, fine, inter, x_min_mm, fit). Throws ApiError (400 bad input or
-  /// too many rows, 415 unsupported type, 422/503 from the runner).
+  /// the query parameters (kind, fine, inter, regions, table_e, drop_row (repeatable),
+  /// x_min_mm, fit), parsed by analysis::set_fit_option like `brisance fit`'s options.
+  /// Throws ApiError (400 bad input or too many rows, 415 unsupported type, 422/503 from the
+  /// runner).
   nlohmann::json fit(const std::string& body, const std::string& content_type,
                      const std::multimap<std::string, std::string>& params);
 

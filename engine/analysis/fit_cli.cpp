@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "engine/analysis/fit_api.h"
+#include "engine/analysis/fit_options.h"
 #include "engine/common/error.h"
 
 namespace brisance::analysis {
@@ -65,22 +66,12 @@ std::string trim(const std::string& s) {
   return s.substr(b, s.find_last_not_of(ws) - b + 1);
 }
 
-double parse_double_opt(const std::string& v, const std::string& opt) {
-  char* end = nullptr;
-  const double d = std::strtod(v.c_str(), &end);
-  if (v.empty() || end != v.c_str() + v.size() || !std::isfinite(d))
-    throw InputError(opt, opt + " '" + v + "' is not a finite number");
-  return d;
-}
-
-std::pair<double, double> parse_window(const std::string& v, const std::string& opt) {
-  const auto c = v.find(':');
-  if (c == std::string::npos)
-    throw InputError(opt, opt + " '" + v + "': expected LO:HI in mm, e.g. 0:0.25");
-  const double lo = parse_double_opt(v.substr(0, c), opt), hi = parse_double_opt(v.substr(c + 1), opt);
-  if (!(lo >= 0 && hi > lo))
-    throw InputError(opt, opt + " '" + v + "': need 0 <= LO < HI");
-  return {lo, hi};
+// `--table-e` → `table_e`, the name set_fit_option knows.
+std::string cli_option_name(const std::string& flag) {
+  std::string n = flag.substr(2);
+  for (char& c : n)
+    if (c == '-') c = '_';
+  return n;
 }
 
 std::string fmt(const nlohmann::json& v, int prec = 4) {
@@ -231,32 +222,13 @@ int run_fit_command(const std::vector<std::string>& args, std::ostream& out, std
         return 0;
       } else if (a == "--kind") {
         kind = value();
-      } else if (a == "--fine") {
-        o.fine_mm = parse_window(value(), "--fine");
-      } else if (a == "--inter") {
-        o.inter_mm = parse_window(value(), "--inter");
-      } else if (a == "--regions") {
-        const std::string v = value();
-        if (v != "1" && v != "2" && v != "3")
-          throw InputError("--regions", "--regions '" + v + "': allowed 1, 2 or 3");
-        o.regions = v[0] - '0';
-      } else if (a == "--table-e") {
-        const std::string v = value();
-        if (v == "none") {
-          o.table_e_mm.reset();
-        } else {
-          o.table_e_mm = parse_window(v, "--table-e");
-        }
-      } else if (a == "--drop-row") {
-        o.drop_rows_mm.push_back(parse_double_opt(value(), "--drop-row"));
-      } else if (a == "--x-min") {
-        o.x_min_mm = parse_double_opt(value(), "--x-min");
-      } else if (a == "--law") {
-        o.law = value();
       } else if (a == "--json") {
         json = true;
       } else if (a == "--plot") {
         plot = value();
+      } else if (a.rfind("--", 0) == 0 && a.find('_') == std::string::npos &&
+                 is_fit_option(cli_option_name(a))) {
+        set_fit_option(o, cli_option_name(a), value(), a);
       } else if (a.size() > 1 && a[0] == '-' && a != "-") {
         throw InputError(a, "unknown option " + a + " (see brisance fit --help)");
       } else if (file.empty()) {

@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include "engine/analysis/fit_api.h"
+#include "engine/analysis/fit_options.h"
 #include "engine/api/bands.h"
 #include "engine/api/disk_analysis.h"
 #include "engine/api/load_factory.h"
@@ -44,15 +45,6 @@ std::string hex64(std::uint64_t v) {
   char hex[17];
   std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(v));
   return hex;
-}
-
-analysis::FitOptions fit_options_from(const json& a) {
-  analysis::FitOptions o;
-  o.law = a["fit"].get<std::string>();
-  if (a.contains("fine_mm")) o.fine_mm = {{a["fine_mm"][0].get<double>(), a["fine_mm"][1].get<double>()}};
-  if (a.contains("inter_mm"))
-    o.inter_mm = {{a["inter_mm"][0].get<double>(), a["inter_mm"][1].get<double>()}};
-  return o;
 }
 
 RunStatus status_from(const std::string& s) {
@@ -522,7 +514,8 @@ json JobRunner::result_document() const {
   result["timing"] = {{"wall_s", wall},
                       {"steps", steps},
                       {"particle_steps_per_s", wall > 0 ? total_particle_steps_ / wall : 0.0}};
-  json analyzed = analysis::analyze_fragments(sizes_, volumes_, fit_options_from(job_["analysis"]));
+  json analyzed = analysis::analyze_fragments(
+      sizes_, volumes_, analysis::fit_options_from_json(job_["analysis"], "/analysis"));
   for (auto it = analyzed.begin(); it != analyzed.end(); ++it) result[it.key()] = it.value();
   if (bands_) result["bands"] = bands_->to_json();
   if (!vtk_.is_null()) result["vtk"] = vtk_;

@@ -427,6 +427,10 @@ void check_cross_fields(const json& job) {
                          "allowed: > 0 and <= 1, or up to 10 with \"unsafe\": true");
   check_window(job, "fine_mm");
   check_window(job, "inter_mm");
+  if (job["analysis"].value("regions", 2) == 1 && job["analysis"].contains("inter_mm"))
+    throw InputError("/analysis/inter_mm",
+                     "analysis.inter_mm is given but analysis.regions = 1 fits one region only; "
+                     "drop inter_mm or set regions to 2 or 3");
   const json& scene = job["scene"];
   if (scene["kind"] == "cylinder") {
     double hole = scene["hole_diameter_mm"].get<double>();

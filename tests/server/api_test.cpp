@@ -4,6 +4,7 @@
 #include <set>
 #include <sstream>
 
+#include "engine/analysis/fit_cli.h"
 #include "server_test_support.h"
 
 namespace brisance::server {
@@ -295,6 +296,56 @@ TEST(ServiceApi, FitsAnUploadedSievingTable) {
   ASSERT_TRUE(res);
   EXPECT_EQ(res->status, 400);
   EXPECT_EQ(json::parse(res->body)["pointer"], "fine");
+}
+
+// POST /v1/fits takes the options of `brisance fit` (one parser, engine/analysis/fit_options.h):
+// the same table and options give the same document as the command line.
+TEST(ServiceApi, FitsTakeTheCommandLinesOptions) {
+  TempDir dir;
+  TestServer srv(dir.file("s.db"), fake_engine(), [](ServeOptions& o) { o.workers = 0; });
+  auto c = srv.client();
+  const std::string file = std::string(BRISANCE_SOURCE_DIR) + "/tests/fixtures/sieve/E1_12gm.csv";
+  std::ifstream in(file);
+  ASSERT_TRUE(in);
+  std::stringstream csv;
+  csv << in.rdbuf();
+  auto res = c->Post("/v1/fits?regions=3&table_e=none&drop_row=18&drop_row=0.04&fit=none",
+                     csv.str(), "text/csv");
+  ASSERT_TRUE(res);
+  ASSERT_EQ(res->status, 200) << res->body;
+  std::ostringstream out, err;
+  ASSERT_EQ(analysis::run_fit_command({file, "--kind", "sieve", "--json", "--regions", "3",
+                                       "--table-e", "none", "--drop-row", "18", "--drop-row",
+                                       "0.04", "--law", "none"},
+                                      out, err),
+            0)
+      << err.str();
+  const json served = json::parse(res->body), cli = json::parse(out.str());
+  EXPECT_EQ(served, cli);
+  EXPECT_EQ(served["sieve"]["dropped_rows"].size(), 2u);
+  EXPECT_TRUE(served["regions"].contains("boulders"));
+  EXPECT_TRUE(served["regions"]["auto"]["criteria"]["table_e_mm"].is_null())
+      << served["regions"].dump().substr(0, 400);
+
+  // Refusals name the parameter as the client spelled it.
+  for (const auto& [query, pointer] : std::vector<std::pair<std::string, std::string>>{
+           {"regions=4", "regions"}, {"table_e=2:1", "table_e"}, {"drop_row=-1", "drop_row"},
+           {"x_min_mm=0", "x_min_mm"}, {"x_min=1", "x_min"}, {"regions=1&regions=2", "regions"}}) {
+    res = c->Post("/v1/fits?" + query, csv.str(), "text/csv");
+    ASSERT_TRUE(res);
+    EXPECT_EQ(res->status, 400) << query << ": " << res->body;
+    EXPECT_EQ(json::parse(res->body)["pointer"], pointer) << query << ": " << res->body;
+  }
+  // A mesh the table does not have is the fit's own input error.
+  res = c->Post("/v1/fits?drop_row=17", csv.str(), "text/csv");
+  ASSERT_TRUE(res);
+  EXPECT_EQ(res->status, 400) << res->body;
+  EXPECT_NE(res->body.find("nearest 18"), std::string::npos) << res->body;
+  // n(s) input has no meshes: sieve-only options are refused, not ignored.
+  res = c->Post("/v1/fits?drop_row=18", R"({"n_s":[[1,10],[2,5],[4,2]]})", "application/json");
+  ASSERT_TRUE(res);
+  EXPECT_EQ(res->status, 400) << res->body;
+  EXPECT_EQ(json::parse(res->body)["pointer"], "drop_row");
 }
 
 // Every route the server registers appears, with its method, in schemas/openapi.yaml.
