@@ -20,7 +20,7 @@ set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/common/version.cpp PROPE
   COMPILE_DEFINITIONS "BRISANCE_VERSION=\"${PROJECT_VERSION}\";BRISANCE_GIT_COMMIT=\"${BRISANCE_GIT_COMMIT}\";BRISANCE_COMPILER=\"${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}\";BRISANCE_BUILD_TYPE=\"${CMAKE_BUILD_TYPE}\";BRISANCE_CXX_FLAGS=\"${brisance_cxx_flags}\"")
 brisance_area(analysis DEPS brisance_common Eigen3::Eigen Boost::headers)
 brisance_area(model DEPS brisance_common)
-brisance_area(scene DEPS brisance_model)
+brisance_area(scene DEPS brisance_model TBB::tbb)
 brisance_area(kernel DEPS brisance_model OpenMP::OpenMP_CXX)
 brisance_area(loads DEPS brisance_kernel)
 target_include_directories(brisance_common PUBLIC ${VALIJSON_INCLUDE_DIR})

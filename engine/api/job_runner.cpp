@@ -8,6 +8,8 @@
 #include <sstream>
 #include <unistd.h>
 
+#include <tbb/task_arena.h>
+
 #include "engine/analysis/fit_api.h"
 #include "engine/api/bands.h"
 #include "engine/api/disk_analysis.h"
@@ -15,6 +17,7 @@
 #include "engine/api/rank_split.h"
 #include "engine/api/run_files.h"
 #include "engine/api/state_hash.h"
+#include "engine/common/stage_monitor.h"
 #include "engine/common/utc_time.h"
 #include "engine/common/version.h"
 #include "engine/io/history.h"
@@ -68,7 +71,10 @@ struct ReplicaOutcome {
   StableTimestep dt;
   double dt_s = 0;
   std::uint64_t steps = 0, particles = 0, broken = 0;
-  double wall_s = 0;
+  double wall_s = 0;  // stepping (from the replica's first step to its last)
+  double scene_build_s = 0;  // building the scene and finding dt_crit
+  SceneSummary::StageTimes build_times;
+  double timestep_s = 0;
   std::uint64_t state_hash = 0;
   RunOutcome run;
   json disk;  // disk scenes: radial cracks, crushed zone (engine/api/disk_analysis.h)
@@ -83,6 +89,8 @@ struct ReplicaOutcome {
             {"particles", particles},
             {"broken", broken},
             {"wall_s", wall_s},
+            {"scene_build_s", {scene_build_s, build_times.packing_s, build_times.beams_s, build_times.sort_s,
+                               build_times.finish_s, timestep_s}},
             {"state_hash", state_hash},
             {"run", {{"status", to_string(run.status)}, {"reason", run.reason},
                      {"energy", run.energy.to_json()}, {"max_balance_error", run.max_balance_error}}},
@@ -103,6 +111,12 @@ struct ReplicaOutcome {
     o.particles = j.at("particles").get<std::uint64_t>();
     o.broken = j.at("broken").get<std::uint64_t>();
     o.wall_s = j.at("wall_s").get<double>();
+    if (const auto b = j.find("scene_build_s"); b != j.end()) {  // absent in older checkpoints
+      o.scene_build_s = (*b)[0].get<double>();
+      o.build_times = {(*b)[1].get<double>(), (*b)[2].get<double>(), (*b)[3].get<double>(),
+                       (*b)[4].get<double>()};
+      o.timestep_s = (*b)[5].get<double>();
+    }
     o.state_hash = j.at("state_hash").get<std::uint64_t>();
     const json& r = j.at("run");
     o.run.status = status_from(r.at("status").get<std::string>());
@@ -128,6 +142,8 @@ class JobRunner {
                        const std::optional<VtkSchedule>& vtk);
   void report_progress(const Simulation& s, int rep, std::uint64_t particles, double rep_wall_s,
                        bool force);
+  void report_stage(int rep, const char* stage, double fraction);
+  [[noreturn]] void cancelled_while_building(const Cancelled& c);
   void write_final_progress(const char* status);
   json result_document() const;
   void event(EventLevel level, const std::string& message) const {
@@ -303,6 +319,34 @@ void JobRunner::report_progress(const Simulation& s, int rep, std::uint64_t part
   }
 }
 
+void JobRunner::report_stage(int rep, const char* stage, double fraction) {
+  Progress p;
+  p.fraction = static_cast<double>(rep) / replicas_;
+  p.stage = stage;
+  p.stage_fraction = fraction;
+  p.t_end_us = t_end_s_ * 1e6;
+  p.replica = rep;
+  if (control_.on_progress) control_.on_progress(p);
+  progress_ = {{"status", "running"},   {"pid", ::getpid()},
+               {"replica", rep},        {"replicas", replicas_},
+               {"stage", stage},        {"stage_fraction", fraction},
+               {"fraction", p.fraction}, {"t_end_us", p.t_end_us},
+               {"wall_s", wall_s()},    {"checkpoint", last_checkpoint_},
+               {"updated_utc", utc_timestamp()}};
+  if (!dir_.empty()) {
+    try {
+      run_files::write_progress(dir_, progress_);
+    } catch (const InputError& e) {
+      event(EventLevel::warning, std::string("progress.json not written: ") + e.what());
+    }
+  }
+}
+
+void JobRunner::cancelled_while_building(const Cancelled& c) {
+  write_final_progress("cancelled");
+  throw RunCancelled(c.what(), {{"status", "cancelled"}, {"error", "cancelled"}, {"timing", {{"wall_s", wall_s()}}}});
+}
+
 void JobRunner::write_final_progress(const char* status) {
   if (dir_.empty()) return;
   progress_["status"] = status;
@@ -321,7 +365,25 @@ ReplicaOutcome JobRunner::run_replica(int rep) {
   const bool resuming = resume_ && rep == first_replica_;
   ReplicaOutcome o;
   SceneSummary summary;
-  Model model = build_scene(job_["scene"], material_, seed_ + rep, &summary);
+  const Stopwatch build_watch;
+  // The build's stages report through on_progress and progress.json; a cancel stops them. Over
+  // several ranks every rank builds the scene and a stop must come at the same point on all of
+  // them, so there only rank 0 reports and the build is not cancelled.
+  const bool split_run = split_ && split_->ranks() > 1;
+  const StageMonitor monitor(
+      split_run ? nullptr : control_.cancel,
+      [this, rep](const char* stage, double fraction) {
+        if (root_) report_stage(rep, stage, fraction);
+      },
+      control_.progress_interval_s);
+  Model model;
+  try {
+    // The builder's oneTBB work stays within the job's thread count.
+    tbb::task_arena arena(threads_);
+    model = arena.execute([&] { return build_scene(job_["scene"], material_, seed_ + rep, &summary, monitor); });
+  } catch (const Cancelled& c) {
+    cancelled_while_building(c);
+  }
   const std::uint64_t fingerprint = scene_fingerprint(model);
   o.scene_summary = summary.to_json();
   o.particles = model.particles.size();
@@ -336,7 +398,17 @@ ReplicaOutcome JobRunner::run_replica(int rep) {
   Adjacency adj;
   adj.build(model.particles.size(), model.beams);
   const ContactParameters cp = ContactParameters::from(material_, summary.d_min_m);
-  o.dt = stable_timestep(model, adj, cp.stiffness_N_m);
+  try {
+    const Stopwatch timestep_watch;
+    monitor.poll("timestep", 0.0);
+    o.dt = stable_timestep(model, adj, cp.stiffness_N_m);
+    monitor.poll("timestep", 1.0);
+    o.timestep_s = timestep_watch.seconds();
+  } catch (const Cancelled& c) {
+    cancelled_while_building(c);
+  }
+  o.build_times = summary.times;
+  o.scene_build_s = build_watch.seconds();
   const double dt_safety = job_["run"]["dt_safety"].get<double>();
   if (dt_safety > 1 && !job_["unsafe"].get<bool>()) {
     std::ostringstream m;
@@ -519,9 +591,29 @@ json JobRunner::result_document() const {
   result["replicas"] = reps;
   result["state_hash"] = hex64(combined_hash);
   const double wall = wall_s();
+  double run_s = 0, scene_build_s = 0, timestep_s = 0;
+  SceneSummary::StageTimes stages;
+  for (const auto& o : outcomes_) {
+    run_s += o.wall_s;
+    scene_build_s += o.scene_build_s;
+    stages.packing_s += o.build_times.packing_s;
+    stages.beams_s += o.build_times.beams_s;
+    stages.sort_s += o.build_times.sort_s;
+    stages.finish_s += o.build_times.finish_s;
+    timestep_s += o.timestep_s;
+  }
   result["timing"] = {{"wall_s", wall},
                       {"steps", steps},
-                      {"particle_steps_per_s", wall > 0 ? total_particle_steps_ / wall : 0.0}};
+                      {"particle_steps_per_s", wall > 0 ? total_particle_steps_ / wall : 0.0},
+                      {"run_s", run_s},
+                      {"scene_build_s", scene_build_s},
+                      {"scene_build",
+                       {{"packing_s", stages.packing_s},
+                        {"beams_s", stages.beams_s},
+                        {"sort_s", stages.sort_s},
+                        {"finish_s", stages.finish_s},
+                        {"timestep_s", timestep_s}}},
+                      {"run_particle_steps_per_s", run_s > 0 ? total_particle_steps_ / run_s : 0.0}};
   json analyzed = analysis::analyze_fragments(sizes_, volumes_, fit_options_from(job_["analysis"]));
   for (auto it = analyzed.begin(); it != analyzed.end(); ++it) result[it.key()] = it.value();
   if (bands_) result["bands"] = bands_->to_json();

@@ -20,6 +20,10 @@ namespace brisance {
 
 struct Progress {
   double fraction = 0;            ///< 0–1
+  /// What runs: "run" while stepping; while the scene is built its stage ("packing", "beams",
+  /// "sort", "finish", "timestep"), with stage_fraction the stage's done share (0–1).
+  std::string stage = "run";
+  double stage_fraction = 0;
   double simulated_us = 0;
   double t_end_us = 0;
   double particle_steps_per_s = 0;
@@ -35,7 +39,8 @@ struct RunControl {
   int threads = 0;                         ///< 0: OpenMP default
   double progress_interval_s = 1.0;        ///< wall seconds between on_progress calls
   std::function<void(const Progress&)> on_progress;  ///< called from the running thread
-  const std::atomic<bool>* cancel = nullptr;         ///< checked every progress check
+  /// Checked every progress check while stepping and between pieces of the scene build.
+  const std::atomic<bool>* cancel = nullptr;
   /// The run's folder (engine/api/run_files.h): history.csv, progress.json, checkpoint.bin
   /// (run.checkpoint_every_us, run.checkpoint_every_wall_s, and on `interrupt`), the VTK
   /// snapshots (output.vtk_*: DIR/vtk/step_<n>.vtp, DIR/snapshots.pvd). Empty: no files are

@@ -7,6 +7,8 @@
 #include <omp.h>
 #include <string>
 
+#include <tbb/task_arena.h>
+
 #include "engine/api/run_job.h"
 #include "engine/kernel/contacts.h"
 #include "engine/kernel/stable_timestep.h"
@@ -78,7 +80,10 @@ double patch_dt_crit_s(const json& job) {
   SerialOpenMP serial;
   const Material material = material_from_job(job["material"]);
   SceneSummary summary;
-  Model model = build_scene(patch, material, job["seed"].get<std::uint64_t>(), &summary);
+  // The builder's oneTBB work on one thread too.
+  tbb::task_arena one_thread(1);
+  Model model = one_thread.execute(
+      [&] { return build_scene(patch, material, job["seed"].get<std::uint64_t>(), &summary); });
   Adjacency adj;
   adj.build(model.particles.size(), model.beams);
   const ContactParameters cp = ContactParameters::from(material, summary.d_min_m);

@@ -105,6 +105,11 @@ std::string progress_text(const Progress& p, int replicas) {
   char line[256];
   std::string replica;
   if (replicas > 1) replica = " replica " + std::to_string(p.replica + 1) + "/" + std::to_string(replicas);
+  if (p.stage != "run") {
+    std::snprintf(line, sizeof line, "[%5.1f%%]%s building the scene: %s %3.0f%%", 100.0 * p.fraction,
+                  replica.c_str(), p.stage.c_str(), 100.0 * p.stage_fraction);
+    return line;
+  }
   std::snprintf(line, sizeof line,
                 "[%5.1f%%]%s t = %.3g / %.3g µs | %.3g particle-steps/s | %llu broken beams | ETA %s",
                 100.0 * p.fraction, replica.c_str(), p.simulated_us, p.t_end_us, p.particle_steps_per_s,

@@ -104,6 +104,8 @@ std::string summary_text(const json& result, const fs::path& written) {
   s += line("energy     balance error %s\n", number_text(result, "/energy/balance_error", "%.3g"));
   s += line("wall time  %s s   (%s particle-steps/s)\n", number_text(result, "/timing/wall_s", "%.3g"),
             number_text(result, "/timing/particle_steps_per_s", "%.3g"));
+  s += line("           scene build %s s, stepping %s s\n", number_text(result, "/timing/scene_build_s", "%.3g"),
+            number_text(result, "/timing/run_s", "%.3g"));
   return s;
 }
 

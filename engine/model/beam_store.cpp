@@ -21,6 +21,17 @@ std::size_t BeamStore::count_intact() const {
   return static_cast<std::size_t>(std::count(intact.begin(), intact.end(), std::uint8_t{1}));
 }
 
+void BeamStore::reserve(std::size_t n) {
+  i.reserve(n);
+  j.reserve(n);
+  rest_length.reserve(n);
+  ax.reserve(n);
+  ay.reserve(n);
+  az.reserve(n);
+  stiffness_factor.reserve(n);
+  intact.reserve(n);
+}
+
 void BeamStore::add(std::uint32_t a, std::uint32_t b, double rest_length_m, Vec3 rest_direction,
                     float stiffness) {
   // Keep the i < j convention; the chord direction runs i → j, so it flips with the ends.
@@ -61,6 +72,11 @@ void BeamStore::sort_by_ends() {
   std::stable_sort(order.begin(), order.end(), [&](std::size_t p, std::size_t q) {
     return i[p] != i[q] ? i[p] < i[q] : j[p] < j[q];
   });
+  reorder(order);
+}
+
+void BeamStore::reorder(const std::vector<std::size_t>& order) {
+  assert(order.size() == size());
   gather(i, order);
   gather(j, order);
   gather(rest_length, order);

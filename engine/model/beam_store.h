@@ -18,6 +18,7 @@ struct BeamStore {
 
   std::size_t size() const { return i.size(); }
   std::size_t count_intact() const;
+  void reserve(std::size_t n);
 
   void add(std::uint32_t a, std::uint32_t b, double rest_length_m, Vec3 rest_direction,
            float stiffness = 1.0f);
@@ -25,6 +26,8 @@ struct BeamStore {
   void renumber(const std::vector<std::uint32_t>& order);
   /// Sorts beams by (i, j) so the beam loop walks particles in memory order.
   void sort_by_ends();
+  /// Reorders every array: new beam k is old beam order[k].
+  void reorder(const std::vector<std::size_t>& order);
   /// Drops broken beams, keeping the order of the intact ones. Returns the number removed.
   std::size_t compact();
 

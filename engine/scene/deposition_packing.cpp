@@ -2,9 +2,13 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
 #include <limits>
 #include <numbers>
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
 
 #include "engine/scene/rng.h"
 
@@ -169,13 +173,97 @@ double entry(double p, double q, double k, double tol_k, double s_end) {
   return s <= s_end ? s : kNever;
 }
 
+/// Where a drop looked: each vertical fall and each arc it rolled along, up to where it stopped.
+/// A bed sphere that lies farther than the contact distance from every piece was never hit, so a
+/// drop computed without it comes to rest in the same place as one computed with it.
+struct Trace {
+  struct Piece {
+    bool fall;
+    Vec3 c, a, b;   ///< arc: centre and axes; fall: c = (x, y, landing z), a.z = start z
+    double rho = 0, s_end = 0;
+  };
+  std::vector<Piece> pieces;
+  double r = 0;
+  Vec3 lo, hi;  ///< a box around every piece's centre path
+
+  void clear(double radius) {
+    pieces.clear();
+    r = radius;
+    constexpr double inf = std::numeric_limits<double>::infinity();
+    lo = {inf, inf, inf};
+    hi = {-inf, -inf, -inf};
+  }
+  void add(const Piece& k) {
+    pieces.push_back(k);
+    // A fall runs down its vertical line; an arc stays within rho of its centre.
+    const Vec3 a = k.fall ? k.c : k.c - Vec3{k.rho, k.rho, k.rho};
+    const Vec3 b = k.fall ? Vec3{k.c.x, k.c.y, k.a.z} : k.c + Vec3{k.rho, k.rho, k.rho};
+    lo = {std::min(lo.x, a.x), std::min(lo.y, a.y), std::min(lo.z, a.z)};
+    hi = {std::max(hi.x, b.x), std::max(hi.y, b.y), std::max(hi.z, b.z)};
+  }
+
+  /// True if a sphere at q of radius rq (any lateral image, periods px, py) comes within
+  /// contact distance of the path (with a margin, so a doubt counts as a touch). The box test
+  /// first: most drops of a batch fall far from each other.
+  bool touches(Vec3 q0, double rq, double px, double py) const {
+    const double sigma = (r + rq) * (1 + 1e-6);
+    if (q0.z + sigma < lo.z || q0.z - sigma > hi.z) return false;
+    for (int ix = -1; ix <= 1; ++ix)
+      for (int iy = -1; iy <= 1; ++iy) {
+        const Vec3 q{q0.x + ix * px, q0.y + iy * py, q0.z};
+        if (q.x + sigma < lo.x || q.x - sigma > hi.x || q.y + sigma < lo.y || q.y - sigma > hi.y)
+          continue;
+        for (const Piece& k : pieces)
+          if (k.fall ? fall_touches(k, q, sigma) : arc_touches(k, q, sigma)) return true;
+      }
+    return false;
+  }
+
+ private:
+  static bool fall_touches(const Piece& f, Vec3 q, double sigma) {
+    const double h2 = (q.x - f.c.x) * (q.x - f.c.x) + (q.y - f.c.y) * (q.y - f.c.y);
+    return h2 < sigma * sigma && q.z + sigma > f.c.z && q.z - sigma < f.a.z;
+  }
+  static bool arc_touches(const Piece& k, Vec3 q, double sigma) {
+    const Vec3 w = q - k.c;
+    const double p = dot(k.a, w), t = dot(k.b, w);
+    const Vec3 h = w - p * k.a - t * k.b;
+    double phi = std::atan2(t, p);
+    if (phi < 0) phi += kTwoPi;
+    double d2;
+    if (phi <= k.s_end) {
+      const double in_plane = std::sqrt(p * p + t * t) - k.rho;
+      d2 = dot(h, h) + in_plane * in_plane;
+    } else {
+      const Vec3 e0 = q - (k.c + k.rho * k.a);
+      const Vec3 e1 = q - (k.c + k.rho * (std::cos(k.s_end) * k.a + std::sin(k.s_end) * k.b));
+      d2 = std::min(dot(e0, e0), dot(e1, e1));
+    }
+    return d2 < sigma * sigma;
+  }
+};
+
+/// A direction in [0, 2π) drawn from the drop's own coordinates: a sphere that lands dead on
+/// top of another rolls off this way. It does not draw from the packing stream, so a drop is a
+/// function of the bed alone and drops can be computed ahead of their turn.
+double roll_off_angle(double x, double y) {
+  const std::uint64_t h =
+      splitmix64(std::bit_cast<std::uint64_t>(x) ^ splitmix64(std::bit_cast<std::uint64_t>(y)));
+  return kTwoPi * static_cast<double>(h >> 11) * 0x1.0p-53;
+}
+
 class Depositor {
  public:
-  Depositor(Bed& bed, double tol_m, SceneRng& rng) : bed_(bed), tol_(tol_m), rng_(rng) {}
+  Depositor(const Bed& bed, double tol_m) : bed_(bed), tol_(tol_m) {}
 
-  /// Drops a sphere of radius r at (x, y) and returns where it comes to rest.
-  Vec3 drop(double x, double y, double r) {
+  /// Drops a sphere of radius r at (x, y) and returns where it comes to rest; records where it
+  /// looked in `trace` when given.
+  Vec3 drop(double x, double y, double r, Trace* trace = nullptr) {
     r_ = r;
+    x0_ = x;
+    y0_ = y;
+    trace_ = trace;
+    if (trace_) trace_->clear(r);
     Vec3 p{x, y, std::numeric_limits<double>::infinity()};
     std::array<Support, 3> sup{};
     int n = 0;
@@ -225,6 +313,7 @@ class Depositor {
       });
       if (best >= 0 && found_layer < 0) found_layer = iz;
     }
+    if (trace_) trace_->add({true, Vec3{p.x, p.y, best_z}, Vec3{0, 0, p.z}, {}});
     p.z = best_z;
     return best < 0;
   }
@@ -259,6 +348,8 @@ class Depositor {
     const double s_floor =
         entry(-arc.a.z, -arc.b.z, (arc.c.z - r_) / arc.rho, tol_ / arc.rho, arc.s_end);
     if (s_floor < best.s) best = {s_floor, -1, true, {}, 0};
+    if (trace_)
+      trace_->add({false, arc.c, arc.a, arc.b, arc.rho, std::min(best.s, arc.s_end)});
     return best;
   }
 
@@ -274,7 +365,7 @@ class Depositor {
     Vec3 b = a.z * a - Vec3{0, 0, 1};
     const double nb = norm(b);
     if (nb < 1e-12) {  // dead on top: roll off in a random direction
-      const double phi = kTwoPi * rng_.uniform();
+      const double phi = roll_off_angle(x0_, y0_);
       b = {std::cos(phi), std::sin(phi), 0};
     } else {
       b = (1.0 / nb) * b;
@@ -412,16 +503,17 @@ class Depositor {
     return -1;  // jammed: nothing it could roll on
   }
 
-  Bed& bed_;
+  const Bed& bed_;
   double tol_;
-  SceneRng& rng_;
-  double r_ = 0;
+  double r_ = 0, x0_ = 0, y0_ = 0;
+  Trace* trace_ = nullptr;
 };
 
 }  // namespace
 
 SphereList deposition_packing(const Domain& domain, const DepositionParams& params,
-                              std::uint64_t seed, DepositionStats* stats) {
+                              std::uint64_t seed, DepositionStats* stats,
+                              const StageMonitor& monitor) {
   const bool bi = params.diameter_2_m > 0 && params.diameter_2_m != params.diameter_m;
   const double d_max = bi ? std::max(params.diameter_m, params.diameter_2_m) : params.diameter_m;
   const double d_min = bi ? std::min(params.diameter_m, params.diameter_2_m) : params.diameter_m;
@@ -431,25 +523,68 @@ SphereList deposition_packing(const Domain& domain, const DepositionParams& para
 
   Bed bed(hi.x - lo.x, hi.y - lo.y, d_max);
   SceneRng rng(seed, RngStream::packing);
-  Depositor depositor(bed, 1e-9 * d_min, rng);
+  const double tol = 1e-9 * d_min;
 
   // Safety stop far above any packing fraction a deposition can reach.
   const double v_min = std::numbers::pi * d_min * d_min * d_min / 6.0;
   const auto max_count = static_cast<std::size_t>(0.75 * bed.period_x() * bed.period_y() *
                                                   (target_z + 4 * d_max) / v_min) +
                          1000;
-  std::size_t batch = 0;
-  while (bed.size() < max_count) {
-    if (++batch == 256) {
-      batch = 0;
-      if (bed.min_column_top() >= target_z) break;
+  // Drops are computed in parallel a batch at a time against the bed as it was, then placed in
+  // their serial order; a drop whose path came within reach of a sphere placed earlier in its
+  // batch is computed again on the spot. The packing is thus exactly the serial one, for any
+  // thread count and batch size. Batches are small against the bed's area, so few drops are
+  // redone (about one in twenty); the bed is checked every 256 drops, between batches.
+  const double columns = bed.period_x() * bed.period_y() / (d_max * d_max);
+  const std::size_t batch_size =
+      params.batch > 0 ? params.batch
+                       : std::clamp<std::size_t>(static_cast<std::size_t>(columns / 64), 1, 64);
+  struct Drop {
+    double x, y, r;
+    Vec3 at;
+    Trace trace;
+  };
+  std::vector<Drop> drops(batch_size);
+  std::size_t redone = 0;
+  for (std::size_t k = 0; bed.size() < max_count;) {
+    // The serial loop's check before every 256th drop.
+    if ((k + 1) % 256 == 0) {
+      const double top = bed.min_column_top();
+      if (top >= target_z) break;
+      monitor.poll("packing", std::clamp(top / target_z, 0.0, 1.0));
     }
-    const double u = rng.uniform();
-    const double d = bi && u < params.fraction_2 ? params.diameter_2_m : params.diameter_m;
-    const double x = rng.uniform() * bed.period_x();
-    const double y = rng.uniform() * bed.period_y();
-    const Vec3 p = depositor.drop(x, y, 0.5 * d);
-    bed.add(p, 0.5 * d);
+    const std::size_t next_check = (k + 1) / 256 * 256 + 255;  // the next drop checked before
+    const std::size_t n = std::min({batch_size, next_check - k, max_count - bed.size()});
+    for (std::size_t b = 0; b < n; ++b) {
+      const double u = rng.uniform();
+      const double d = bi && u < params.fraction_2 ? params.diameter_2_m : params.diameter_m;
+      drops[b].x = rng.uniform() * bed.period_x();
+      drops[b].y = rng.uniform() * bed.period_y();
+      drops[b].r = 0.5 * d;
+    }
+    if (n == 1) {
+      drops[0].at = Depositor(bed, tol).drop(drops[0].x, drops[0].y, drops[0].r);
+      bed.add(drops[0].at, drops[0].r);
+    } else {
+      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 1),
+                        [&](const tbb::blocked_range<std::size_t>& range) {
+                          for (std::size_t b = range.begin(); b < range.end(); ++b) {
+                            Drop& q = drops[b];
+                            q.at = Depositor(bed, tol).drop(q.x, q.y, q.r, &q.trace);
+                          }
+                        });
+      for (std::size_t b = 0; b < n; ++b) {
+        Drop& q = drops[b];
+        for (std::size_t e = 0; e < b; ++e)
+          if (q.trace.touches(drops[e].at, drops[e].r, bed.period_x(), bed.period_y())) {
+            q.at = Depositor(bed, tol).drop(q.x, q.y, q.r);
+            ++redone;
+            break;
+          }
+        bed.add(q.at, q.r);
+      }
+    }
+    k += n;
   }
 
   SphereList out;
@@ -459,7 +594,7 @@ SphereList deposition_packing(const Domain& domain, const DepositionParams& para
     const double r = bed.radius(k);
     if (domain.depth(c) >= r) out.push_back({c, r});
   }
-  if (stats) *stats = {bed.size(), out.size()};
+  if (stats) *stats = {bed.size(), out.size(), redone};
   return out;
 }
 

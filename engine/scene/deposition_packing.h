@@ -14,6 +14,7 @@
 // Cut surfaces are therefore those of a sample cored from a larger block.
 #include <cstdint>
 
+#include "engine/common/stage_monitor.h"
 #include "engine/scene/domain.h"
 #include "engine/scene/sphere.h"
 
@@ -23,15 +24,23 @@ struct DepositionParams {
   double diameter_m = 1e-4;
   double diameter_2_m = 0.0;  ///< 0 = monodisperse
   double fraction_2 = 0.5;    ///< number fraction of diameter_2
+  /// Drops computed ahead in parallel per batch; 0 sizes the batch by the bed's area. The
+  /// packing does not depend on it (1 is the plain serial deposition).
+  std::size_t batch = 0;
 };
 
 struct DepositionStats {
   std::size_t deposited = 0;  ///< spheres dropped into the bed (before cutting)
   std::size_t kept = 0;
+  std::size_t redone = 0;  ///< drops computed again because an earlier one of their batch was in the way
 };
 
-/// Deterministic for a seed: spheres come out in deposition order.
+/// Deterministic for a seed, and the same for any thread count: spheres come out in deposition
+/// order. Drops are computed in parallel batches (oneTBB) and placed in order (see the .cpp).
+/// `monitor` hears stage "packing" with the share of the bed's height filled, and may cancel
+/// (Cancelled).
 SphereList deposition_packing(const Domain& domain, const DepositionParams& params,
-                              std::uint64_t seed, DepositionStats* stats = nullptr);
+                              std::uint64_t seed, DepositionStats* stats = nullptr,
+                              const StageMonitor& monitor = {});
 
 }  // namespace brisance

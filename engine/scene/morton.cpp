@@ -2,6 +2,11 @@
 
 #include <algorithm>
 #include <numeric>
+#include <utility>
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/parallel_sort.h>
 
 namespace brisance {
 
@@ -46,19 +51,50 @@ std::vector<std::uint32_t> morton_order(const ParticleStore& particles) {
   // A cube around the box keeps the curve's cells cubic, so no axis dominates the order.
   const double edge = std::max({hi.x - lo.x, hi.y - lo.y, hi.z - lo.z});
   hi = lo + Vec3{edge, edge, edge};
-  std::vector<std::uint64_t> key(n);
-  for (std::size_t k = 0; k < n; ++k) key[k] = morton_key(particles.position(k), lo, hi);
-  std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) {
-    return key[a] != key[b] ? key[a] < key[b] : a < b;
-  });
+  // Keys in parallel, then a parallel sort of (key, id): ids break ties, so the order is unique
+  // and the same for any thread count.
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> keyed(n);
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 4096),
+                    [&](const tbb::blocked_range<std::size_t>& r) {
+                      for (std::size_t k = r.begin(); k < r.end(); ++k)
+                        keyed[k] = {morton_key(particles.position(k), lo, hi),
+                                    static_cast<std::uint32_t>(k)};
+                    });
+  tbb::parallel_sort(keyed.begin(), keyed.end());
+  for (std::size_t k = 0; k < n; ++k) order[k] = keyed[k].second;
   return order;
 }
+
+namespace {
+
+/// The beams sorted by (i, j), ties in store order (as BeamStore::sort_by_ends), by a parallel
+/// sort of (i, j, index) keys.
+void sort_beams_by_ends(BeamStore& beams) {
+  const std::size_t nb = beams.size();
+  struct Key {
+    std::uint64_t ends;
+    std::size_t index;
+    bool operator<(const Key& o) const { return ends != o.ends ? ends < o.ends : index < o.index; }
+  };
+  std::vector<Key> keys(nb);
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nb, 16384),
+                    [&](const tbb::blocked_range<std::size_t>& r) {
+                      for (std::size_t b = r.begin(); b < r.end(); ++b)
+                        keys[b] = {std::uint64_t{beams.i[b]} << 32 | beams.j[b], b};
+                    });
+  tbb::parallel_sort(keys.begin(), keys.end());
+  std::vector<std::size_t> order(nb);
+  for (std::size_t b = 0; b < nb; ++b) order[b] = keys[b].index;
+  beams.reorder(order);
+}
+
+}  // namespace
 
 std::vector<std::uint32_t> morton_sort(Model& model) {
   std::vector<std::uint32_t> order = morton_order(model.particles);
   model.particles.permute(order);
   model.beams.renumber(order);
-  model.beams.sort_by_ends();
+  sort_beams_by_ends(model.beams);
   return order;
 }
 

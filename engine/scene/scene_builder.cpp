@@ -132,7 +132,9 @@ nlohmann::json SceneSummary::to_json() const {
 SceneEstimate estimate_scene(const nlohmann::json& scene) { return estimate(parse_scene(scene)); }
 
 Model build_scene(const nlohmann::json& scene, const Material& material, std::uint64_t seed,
-                  SceneSummary* summary) {
+                  SceneSummary* summary, const StageMonitor& monitor) {
+  SceneSummary::StageTimes times;
+  Stopwatch watch;
   const SceneSpec spec = parse_scene(scene);
   const SceneEstimate guess = estimate(spec);
   // Particle ids are 32-bit; refuse before spending the time to find out.
@@ -151,8 +153,10 @@ Model build_scene(const nlohmann::json& scene, const Material& material, std::ui
   } else {
     spheres = deposition_packing(
         spec.domain,
-        {spec.diameter_m, spec.bidisperse() ? spec.diameter_2_m : 0.0, spec.fraction_2}, seed);
+        {spec.diameter_m, spec.bidisperse() ? spec.diameter_2_m : 0.0, spec.fraction_2}, seed,
+        nullptr, monitor);
   }
+  times.packing_s = watch.lap();
   if (spheres.empty()) {
     throw InputError("/scene/particle_diameter_mm",
                      "no particle of diameter " + mm(spec.d_max_m()) + " fits in the " +
@@ -165,8 +169,12 @@ Model build_scene(const nlohmann::json& scene, const Material& material, std::ui
   model.particles.resize(0);
   for (const Sphere& s : spheres) model.particles.add(s.centre, s.radius_m, material.density_kg_m3);
   spheres = {};
-  add_bonds(model.particles, spec.bond_tolerance, model.beams);
+  add_bonds(model.particles, spec.bond_tolerance, model.beams, monitor);
+  times.beams_s = watch.lap();
+  monitor.poll("sort", 0.0);
   morton_sort(model);
+  times.sort_s = watch.lap();
+  monitor.poll("finish", 0.0);
   // Cut before the weak beams are drawn, so weak_fraction is a fraction of the beams that stay.
   CrackCutSummary cut;
   if (spec.crack) cut = cut_crack(model, *spec.crack);
@@ -182,6 +190,8 @@ Model build_scene(const nlohmann::json& scene, const Material& material, std::ui
     const PackingFraction pf =
         measure_packing_fraction(model.particles, spec.domain, spec.d_max_m(), seed);
     SceneSummary& s = *summary;
+    times.finish_s = watch.lap();
+    s.times = times;
     s.particles = model.particles.size();
     s.beams = model.beams.size();
     s.weak_beams = weak;

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "engine/common/stage_monitor.h"
 #include "engine/model/model.h"
 
 namespace brisance {
@@ -25,15 +26,24 @@ struct SceneSummary {
   std::size_t crack_beams_removed = 0;
   std::size_t crack_upper_flank_particles = 0, crack_lower_flank_particles = 0;
   double crack_area_m2 = 0;
+  /// Wall seconds of the build's stages: packing (deposition, FCC or disk), beams (neighbour
+  /// search and bonds), sort (Morton order of particles and beams), finish (crack cut, weak
+  /// beams, surface tags, packing-fraction sample). Not part of to_json (results report them
+  /// under "timing").
+  struct StageTimes {
+    double packing_s = 0, beams_s = 0, sort_s = 0, finish_s = 0;
+    double total_s() const { return packing_s + beams_s + sort_s + finish_s; }
+  } times;
   nlohmann::json to_json() const;
 };
 
 /// `scene` is the validated job "scene" object (all defaults present, lengths in mm); it is
 /// converted to SI here. Sets model.section (w = beam_width_factor × d_min, E, G = E/(2(1+ν)))
 /// and model.material. Deterministic for a seed. Throws InputError naming the field (e.g.
-/// "/scene/hole_diameter_mm") and the allowed range for bad or unbuildable input.
+/// "/scene/hole_diameter_mm") and the allowed range for bad or unbuildable input. `monitor`
+/// hears the stages ("packing", "beams", "sort", "finish") and may cancel the build (Cancelled).
 Model build_scene(const nlohmann::json& scene, const Material& material, std::uint64_t seed,
-                  SceneSummary* summary = nullptr);
+                  SceneSummary* summary = nullptr, const StageMonitor& monitor = {});
 
 /// Cheap estimate before allocation (no packing done): particle and beam counts for the memory
 /// guard, from the bulk packing fraction and coordination of each packing. Throws InputError

@@ -1,6 +1,9 @@
 #include <gtest/gtest.h>
 
+#include <cstring>
 #include <numeric>
+
+#include <tbb/global_control.h>
 
 #include "engine/scene/deposition_packing.h"
 #include "engine/scene/scene_builder.h"
@@ -135,6 +138,37 @@ TEST(DepositionPacking, ThinSlabNarrowerThanTheLateralCellsStillFills) {
     ASSERT_GE(p.x, 0.05e-3 * (1 - 1e-12));
     ASSERT_LE(p.x, 0.20e-3 * (1 + 1e-12));
   }
+}
+
+bool same_spheres(const SphereList& a, const SphereList& b) {
+  if (a.size() != b.size()) return false;
+  for (std::size_t k = 0; k < a.size(); ++k)
+    if (std::memcmp(&a[k].centre, &b[k].centre, sizeof(Vec3)) != 0 || a[k].radius_m != b[k].radius_m)
+      return false;
+  return true;
+}
+
+// Drops computed ahead in parallel batches and placed in order (a drop redone when an earlier
+// one of its batch lay in its way) give exactly the serial packing, for any batch and threads.
+TEST(DepositionPacking, ParallelBatchesGiveTheSerialPacking) {
+  Domain box;
+  box.size_m = {2e-3, 2e-3, 1.5e-3};
+  DepositionParams serial{1e-4, 1.5e-4, 0.3};
+  serial.batch = 1;
+  const SphereList reference = deposition_packing(box, serial, 11);
+  ASSERT_GT(reference.size(), 3000u);
+  for (const int threads : {1, 2})
+    for (const std::size_t batch : {std::size_t{0}, std::size_t{8}, std::size_t{64}}) {
+      SCOPED_TRACE(testing::Message() << threads << " threads, batch " << batch);
+      const tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
+      DepositionParams p = serial;
+      p.batch = batch;
+      DepositionStats stats;
+      EXPECT_TRUE(same_spheres(deposition_packing(box, p, 11, &stats), reference));
+      if (batch == 64) {
+        EXPECT_GT(stats.redone, 0u);  // the in-the-way path was taken
+      }
+    }
 }
 
 }  // namespace
