@@ -71,6 +71,11 @@ class Ranks : public ::testing::Test {
 json physics_of(json r) {
   for (const char* k : {"timing", "provenance", "decomposition", "vtk"}) r.erase(k);
   for (auto& rep : r["replicas"]) rep.erase("wall_s");
+  // The history's wall clock differs from run to run; its whole-model columns are left empty
+  // (null) by a split run, which has no whole model while it steps.
+  if (r.contains("history"))
+    for (const char* k : {"wall_s", "intact_beams", "fragments", "largest_fragment", "contact_candidates"})
+      r["history"].erase(k);
   return r;
 }
 
