@@ -10,8 +10,8 @@
 # of ~30k particles; see /work/notes/crack.md or the README for the measured cost.
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
-source "$here/crack_sweep_common.sh"
-crack_sweep_setup "${1:-}"
+source "$here/sweep_common.sh"
+sweep_setup "${1:-}"
 P0S=${P0S:-"-0.2 -0.1 -0.05 0 0.05 0.15"}
 REPLICAS=${REPLICAS:-5}
 SIZE_MM=${SIZE_MM:-3}

@@ -9,8 +9,8 @@
 # to fit (0.2 and 0.15 mm at 3 mm) leaves the alpha/s_f fields empty.
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
-source "$here/crack_sweep_common.sh"
-crack_sweep_setup "${1:-}"
+source "$here/sweep_common.sh"
+sweep_setup "${1:-}"
 DIAMETERS_MM=${DIAMETERS_MM:-"0.2 0.15 0.1 0.08"}
 REPLICAS=${REPLICAS:-1}
 SIZE_MM=${SIZE_MM:-3}
@@ -18,7 +18,6 @@ T_END_US=${T_END_US:-10}
 THREADS=${THREADS:-2}
 OUT=${OUT:-$here/crack_resolution.csv}
 columns=(particles steps wall_s particle_steps_per_s alpha alpha_err alpha_error_vs_5_3 s_f s_f_err)
-row_uptime=1  # the runs are long: each row's load average
 echo "uptime before: $(uptime)" >&2
 crack_sweep_header particle_diameter_mm
 for d in $DIAMETERS_MM; do
