@@ -1,0 +1,78 @@
+// A job that is still building its scene (and its stable time step) cannot be interrupted from
+// inside: the builder has no cancellation points. The service runs each job in a child process
+// and stops it by signal, escalating to SIGKILL, so DELETE and SIGTERM do not wait for the scene.
+#include <cstdio>
+#include <cstdlib>
+
+#include "hostile_support.h"
+
+namespace brisance::server {
+namespace {
+
+using namespace testing;
+using nlohmann::json;
+
+// An 8 mm box of 0.1 mm FCC particles (about 720k particles): a minute of scene building on a
+// loaded 2-core machine, well inside the per-job budget (100 µs of simulated time).
+json big_scene_job(int seed) { return real_job(8.0, 100, seed); }
+
+json job_state(int port, int id) {
+  return json::parse(timed_request(port, "GET", "/v1/jobs/" + std::to_string(id)).response.body,
+                     nullptr, false);
+}
+
+bool preparing(int port, int id) {
+  const json st = job_state(port, id);
+  return st.is_object() && st.value("state", "") == "running" && st.value("simulated_us", 0.0) == 0;
+}
+
+// Whether the binary under test runs jobs in child processes (`serve --executor`); a service
+// that runs them on its own threads can only cancel at the first time step.
+bool runs_jobs_in_children() {
+  const char* override_binary = std::getenv("BRISANCE_SERVE_BINARY");
+  const std::string binary = override_binary && *override_binary ? override_binary : BRISANCE_BINARY;
+  std::FILE* p = ::popen((binary + " serve --help 2>&1").c_str(), "r");
+  if (!p) return false;
+  std::string help;
+  char buf[4096];
+  while (std::size_t n = std::fread(buf, 1, sizeof buf, p)) help.append(buf, n);
+  ::pclose(p);
+  return help.find("--executor") != std::string::npos;
+}
+
+TEST(ServiceHostile, ScenesBeingBuiltAreCancelledAndStoppedAtOnce) {
+  if (!runs_jobs_in_children())
+    GTEST_SKIP() << "this service runs jobs on its own threads (no serve --executor): a scene "
+                    "being built cannot be stopped before its first time step";
+  TempDir dir;
+  ServerProcess srv(dir.file("s.db"), dir.file("log"), {"--grace", "1", "--threads", "1"});
+  ASSERT_GT(srv.port(), 0) << srv.log();
+  const std::string type = "Content-Type: application/json\r\n";
+
+  auto sub = timed_request(srv.port(), "POST", "/v1/jobs", type, big_scene_job(1).dump(), 30);
+  ASSERT_EQ(sub.status, 202) << sub.response.body;
+  ASSERT_TRUE(eventually([&] { return preparing(srv.port(), 1); }, std::chrono::seconds(30)));
+  std::this_thread::sleep_for(std::chrono::seconds(1));  // well inside the scene building
+  ASSERT_TRUE(preparing(srv.port(), 1)) << job_state(srv.port(), 1).dump();
+  auto t0 = SteadyClock::now();
+  EXPECT_EQ(timed_request(srv.port(), "DELETE", "/v1/jobs/1").status, 202);
+  ASSERT_TRUE(eventually([&] { return job_state(srv.port(), 1).value("state", "") == "cancelled"; },
+                         std::chrono::seconds(60)));
+  const double cancel_s = seconds_since(t0);
+  measure("DELETE to cancelled while a 720k-particle scene is being built", cancel_s, "s");
+  EXPECT_LT(cancel_s, 5.0);
+
+  sub = timed_request(srv.port(), "POST", "/v1/jobs", type, big_scene_job(2).dump(), 30);
+  ASSERT_EQ(sub.status, 202) << sub.response.body;
+  ASSERT_TRUE(eventually([&] { return preparing(srv.port(), 2); }, std::chrono::seconds(30)));
+  std::this_thread::sleep_for(std::chrono::seconds(1));
+  t0 = SteadyClock::now();
+  const int status = srv.signal_and_wait(SIGTERM, std::chrono::seconds(60));
+  const double took = seconds_since(t0);
+  measure("SIGTERM to exit (--grace 1) while a 720k-particle scene is being built", took, "s");
+  EXPECT_NE(status, -1) << "still running 60 s after SIGTERM";
+  EXPECT_LT(took, 1 + 1.0);
+}
+
+}  // namespace
+}  // namespace brisance::server
