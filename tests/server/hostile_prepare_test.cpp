@@ -1,6 +1,6 @@
-// A job that is still building its scene (and its stable time step) cannot be interrupted from
-// inside: the builder has no cancellation points. The service runs each job in a child process
-// and stops it by signal, escalating to SIGKILL, so DELETE and SIGTERM do not wait for the scene.
+// A job that is still building its scene must not keep DELETE or SIGTERM waiting: a job in a
+// child process is stopped by signal (escalating to SIGKILL), a job on the service's own thread
+// by the scene builder's cancel checks.
 #include <cstdio>
 #include <cstdlib>
 
@@ -26,9 +26,9 @@ bool preparing(int port, int id) {
   return st.is_object() && st.value("state", "") == "running" && st.value("simulated_us", 0.0) == 0;
 }
 
-// Whether the binary under test runs jobs in child processes (`serve --executor`); a service
-// that runs them on its own threads can only cancel at the first time step.
-bool runs_jobs_in_children() {
+// Whether the binary under test has `serve --executor` (an older one, BRISANCE_SERVE_BINARY,
+// may not).
+bool has_executor_flag() {
   const char* override_binary = std::getenv("BRISANCE_SERVE_BINARY");
   const std::string binary = override_binary && *override_binary ? override_binary : BRISANCE_BINARY;
   std::FILE* p = ::popen((binary + " serve --help 2>&1").c_str(), "r");
@@ -40,12 +40,11 @@ bool runs_jobs_in_children() {
   return help.find("--executor") != std::string::npos;
 }
 
-TEST(ServiceHostile, ScenesBeingBuiltAreCancelledAndStoppedAtOnce) {
-  if (!runs_jobs_in_children())
-    GTEST_SKIP() << "this service runs jobs on its own threads (no serve --executor): a scene "
-                    "being built cannot be stopped before its first time step";
+// DELETE and SIGTERM while the scene is being built, with jobs run by `executor`.
+void cancel_and_stop_while_building(const std::string& executor) {
   TempDir dir;
-  ServerProcess srv(dir.file("s.db"), dir.file("log"), {"--grace", "1", "--threads", "1"});
+  ServerProcess srv(dir.file("s.db"), dir.file("log"),
+                    {"--grace", "1", "--threads", "1", "--executor", executor});
   ASSERT_GT(srv.port(), 0) << srv.log();
   const std::string type = "Content-Type: application/json\r\n";
 
@@ -59,7 +58,8 @@ TEST(ServiceHostile, ScenesBeingBuiltAreCancelledAndStoppedAtOnce) {
   ASSERT_TRUE(eventually([&] { return job_state(srv.port(), 1).value("state", "") == "cancelled"; },
                          std::chrono::seconds(60)));
   const double cancel_s = seconds_since(t0);
-  measure("DELETE to cancelled while a 720k-particle scene is being built", cancel_s, "s");
+  measure("--executor " + executor + ": DELETE to cancelled while a 720k-particle scene is being built",
+          cancel_s, "s");
   EXPECT_LT(cancel_s, 5.0);
 
   sub = timed_request(srv.port(), "POST", "/v1/jobs", type, big_scene_job(2).dump(), 30);
@@ -69,9 +69,18 @@ TEST(ServiceHostile, ScenesBeingBuiltAreCancelledAndStoppedAtOnce) {
   t0 = SteadyClock::now();
   const int status = srv.signal_and_wait(SIGTERM, std::chrono::seconds(60));
   const double took = seconds_since(t0);
-  measure("SIGTERM to exit (--grace 1) while a 720k-particle scene is being built", took, "s");
+  measure("--executor " + executor + ": SIGTERM to exit (--grace 1) while a 720k-particle scene is being built",
+          took, "s");
   EXPECT_NE(status, -1) << "still running 60 s after SIGTERM";
   EXPECT_LT(took, 1 + 1.0);
+}
+
+TEST(ServiceHostile, ScenesBeingBuiltAreCancelledAndStoppedAtOnce) {
+  if (!has_executor_flag())
+    GTEST_SKIP() << "this service has no serve --executor (jobs on its own threads, a scene "
+                    "being built not cancellable)";
+  cancel_and_stop_while_building("local");   // a child process, stopped by signal
+  cancel_and_stop_while_building("thread");  // in this process: the builder's own cancel checks
 }
 
 }  // namespace
