@@ -3,6 +3,7 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <thread>
@@ -83,7 +84,8 @@ ExecutionOutcome LocalExecutor::run(const JobRecord& job, const ExecutionContext
   cs.working_dir = dir;
   cs.stdout_path = dir / "stdout.txt";
   cs.stderr_path = dir / "stderr.txt";
-  cs.data_limit_bytes = memory_limit_bytes(spec);
+  // Every rank of a ranked job runs here and gets the limit on its own: they share the fraction.
+  cs.data_limit_bytes = memory_limit_bytes(spec) / static_cast<std::uint64_t>(std::max(1, job_resources(spec).ranks));
   cs.keep_fd = lock.fd();
   spool_.mark_attempt(job.id, job.attempts, "local: " + cs.argv[0] + " " + cs.argv[1] + " ...");
   ChildProcess child(cs);
