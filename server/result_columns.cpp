@@ -21,6 +21,24 @@ std::optional<std::int64_t> integer_at(const nlohmann::json& doc, const char* po
 }
 }  // namespace
 
+const std::vector<EstimatorColumn>& estimator_columns() {
+  static const std::vector<EstimatorColumn> cols = {
+      {"fines_regression_alpha", "/estimators/fines_regression/alpha"},
+      {"fines_regression_alpha_err", "/estimators/fines_regression/alpha_err"},
+      {"fines_regression_s_f", "/estimators/fines_regression/s_f"},
+      {"fines_regression_weighted_alpha", "/estimators/fines_regression/weighted/alpha"},
+      {"fines_regression_weighted_alpha_err", "/estimators/fines_regression/weighted/alpha_err"},
+      {"mpf_eq3_crushing", "/estimators/mpf_eq3/crushing"},
+      {"mpf_eq3_branching_merging", "/estimators/mpf_eq3/branching_merging"},
+      {"mpf_eq3_boulders", "/estimators/mpf_eq3/boulders"},
+      {"mpf_eq3_branching_merging_lt10", "/estimators/mpf_eq3/branching_merging_lt10"},
+      {"mpf_eq3_r_max_mm", "/estimators/mpf_eq3/r_max_mm"},
+      {"crushing_slope_beta", "/estimators/crushing_slope/beta"},
+      {"crushing_slope_beta_err", "/estimators/crushing_slope/beta_err"},
+  };
+  return cols;
+}
+
 ResultColumns extract_result_columns(const nlohmann::json& r) {
   ResultColumns c;
   c.fragment_count = integer_at(r, "/fragments/count");
@@ -58,6 +76,7 @@ ResultColumns extract_result_columns(const nlohmann::json& r) {
   }
   if (!c.particle_steps && c.particle_steps_per_s && c.wall_s)
     c.particle_steps = *c.particle_steps_per_s * *c.wall_s;
+  for (const auto& e : estimator_columns()) c.estimators.push_back(number_at(r, e.pointer));
   return c;
 }
 
@@ -81,7 +100,12 @@ const std::vector<ResultColumnInfo>& result_query_columns() {
       {"particle_steps_per_s", "particle_steps_per_s", ColumnType::real},
       {"created", "created_at", ColumnType::real},
   };
-  return cols;
+  static const std::vector<ResultColumnInfo> all = [] {
+    std::vector<ResultColumnInfo> v = cols;
+    for (const auto& e : estimator_columns()) v.push_back({e.name, e.name, ColumnType::real});
+    return v;
+  }();
+  return all;
 }
 
 const ResultColumnInfo* find_result_column(const std::string& q) {

@@ -19,7 +19,18 @@ struct ResultColumns {
   std::optional<double> r2, aicc;
   std::optional<double> wall_s, particle_steps_per_s, particle_steps;
   std::optional<std::int64_t> steps;
+  /// The thesis's estimators (result `estimators`), in estimator_columns() order.
+  std::vector<std::optional<double>> estimators;
 };
+
+/// A real column taken from one number of the result: the column name is the field's path
+/// from `estimators` joined by '_' (e.g. fines_regression_alpha ← /estimators/fines_regression/
+/// alpha).
+struct EstimatorColumn {
+  const char* name;
+  const char* pointer;
+};
+const std::vector<EstimatorColumn>& estimator_columns();
 
 /// Missing or non-numeric fields become NULL columns; a result without a fit is still stored.
 ResultColumns extract_result_columns(const nlohmann::json& result);

@@ -70,6 +70,21 @@ CREATE INDEX results_by_alpha ON results (alpha);
 ALTER TABLE jobs ADD COLUMN executor TEXT;
 ALTER TABLE jobs ADD COLUMN executor_ref TEXT;
 )SQL",
+      // Version 4: the thesis's estimators (result_columns.cpp, estimator_columns()).
+      R"SQL(
+ALTER TABLE results ADD COLUMN fines_regression_alpha REAL;
+ALTER TABLE results ADD COLUMN fines_regression_alpha_err REAL;
+ALTER TABLE results ADD COLUMN fines_regression_s_f REAL;
+ALTER TABLE results ADD COLUMN fines_regression_weighted_alpha REAL;
+ALTER TABLE results ADD COLUMN fines_regression_weighted_alpha_err REAL;
+ALTER TABLE results ADD COLUMN mpf_eq3_crushing REAL;
+ALTER TABLE results ADD COLUMN mpf_eq3_branching_merging REAL;
+ALTER TABLE results ADD COLUMN mpf_eq3_boulders REAL;
+ALTER TABLE results ADD COLUMN mpf_eq3_branching_merging_lt10 REAL;
+ALTER TABLE results ADD COLUMN mpf_eq3_r_max_mm REAL;
+ALTER TABLE results ADD COLUMN crushing_slope_beta REAL;
+ALTER TABLE results ADD COLUMN crushing_slope_beta_err REAL;
+)SQL",
   };
   return m;
 }
@@ -284,19 +299,30 @@ bool Store::finish_succeeded(std::int64_t id, const nlohmann::json& result, doub
     s.run();
     if (writer_->changes() != 1) return false;
   }
-  auto s = writer_->prepare(
-      "INSERT INTO results (job_id, scene_kind, job_name, seed, spec_hash, fragment_count, "
-      "largest_mass_fraction, fit_selected, alpha, alpha_err, beta, beta_err, s_f, s_f_err, "
-      "s_i, s_i_err, s_b, s_b_err, r2, aicc, wall_s, steps, particle_steps_per_s, "
-      "particle_steps, result_json, created_at) "
-      "SELECT id, scene_kind, name, seed, spec_hash, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, "
-      "?12, ?13, ?14, ?15, ?16, ?17, ?18, ?19, ?20, ?21, ?22 FROM jobs WHERE id = ?1");
+  // The estimator columns follow the fixed ones as ?23, ?24, ...
+  static const std::string insert = [] {
+    std::string names, values;
+    int k = 23;
+    for (const auto& e : estimator_columns()) {
+      names += std::string(", ") + e.name;
+      values += ", ?" + std::to_string(k++);
+    }
+    return "INSERT INTO results (job_id, scene_kind, job_name, seed, spec_hash, fragment_count, "
+           "largest_mass_fraction, fit_selected, alpha, alpha_err, beta, beta_err, s_f, s_f_err, "
+           "s_i, s_i_err, s_b, s_b_err, r2, aicc, wall_s, steps, particle_steps_per_s, "
+           "particle_steps, result_json, created_at" + names + ") "
+           "SELECT id, scene_kind, name, seed, spec_hash, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, "
+           "?11, ?12, ?13, ?14, ?15, ?16, ?17, ?18, ?19, ?20, ?21, ?22" + values +
+           " FROM jobs WHERE id = ?1";
+  }();
+  auto s = writer_->prepare(insert);
   s.bind(1, id).bind(2, c.fragment_count).bind(3, c.largest_mass_fraction).bind(4, c.fit_selected);
   s.bind(5, c.alpha).bind(6, c.alpha_err).bind(7, c.beta).bind(8, c.beta_err);
   s.bind(9, c.s_f).bind(10, c.s_f_err).bind(11, c.s_i).bind(12, c.s_i_err);
   s.bind(13, c.s_b).bind(14, c.s_b_err).bind(15, c.r2).bind(16, c.aicc);
   s.bind(17, c.wall_s).bind(18, c.steps).bind(19, c.particle_steps_per_s);
   s.bind(20, c.particle_steps).bind(21, doc).bind(22, now);
+  for (std::size_t k = 0; k < c.estimators.size(); ++k) s.bind(23 + static_cast<int>(k), c.estimators[k]);
   try {
     s.run();
   } catch (const ConstraintError&) {
@@ -468,7 +494,8 @@ nlohmann::json Store::query_results(const ResultQuery& q) {
     const char* name;
     ColumnType type;
   };
-  static const OutColumn kCols[] = {
+  static const std::vector<OutColumn> kCols = [] {
+    std::vector<OutColumn> v = {
       {"job_id", ColumnType::integer},         {"scene_kind", ColumnType::text},
       {"job_name", ColumnType::text},          {"seed", ColumnType::integer},
       {"spec_hash", ColumnType::text},         {"fit_selected", ColumnType::text},
@@ -481,6 +508,9 @@ nlohmann::json Store::query_results(const ResultQuery& q) {
       {"r2", ColumnType::real},                {"aicc", ColumnType::real},
       {"wall_s", ColumnType::real},            {"steps", ColumnType::integer},
       {"particle_steps_per_s", ColumnType::real}, {"created_at", ColumnType::real}};
+    for (const auto& e : estimator_columns()) v.push_back({e.name, ColumnType::real});
+    return v;
+  }();
   std::string sql = "SELECT ";
   for (std::size_t i = 0; i < std::size(kCols); ++i) sql += (i ? ", " : "") + std::string(kCols[i].name);
   sql += " FROM results WHERE 1 = 1";

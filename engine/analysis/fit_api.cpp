@@ -4,6 +4,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "engine/analysis/estimators.h"
 #include "engine/analysis/json_util.h"
 #include "engine/analysis/model_selection.h"
 #include "engine/analysis/regions.h"
@@ -142,6 +143,7 @@ nlohmann::json analyze_fragments(const std::vector<std::uint64_t>& sizes,
   out["mpf"] = fr["mpf"];
   add_fits(out, d, o);
   out["swebrec"] = swebrec_json(mpf);
+  out["estimators"] = fragment_estimators(d, x_mm, volumes_m3, sizes, grain_mm);
   return out;
 }
 
@@ -169,6 +171,14 @@ nlohmann::json fit_sieve_text(const std::string& csv, const FitOptions& o) {
     throw InputError("mpf_percent", "MPF increases in fewer than 2 sieve bins; nothing to fit");
   add_fits(out, d, o);
   out["swebrec"] = swebrec_json(mpf);
+  // The fines regression runs over the fine region of the region analysis (its s range).
+  const auto& fine = out["regions"]["fine"];
+  const std::pair<double, double> fines_s =
+      fine.contains("s_range") && fine["s_range"].is_array() && fine["s_range"][0].is_number() &&
+              fine["s_range"][1].is_number()
+          ? std::pair<double, double>{fine["s_range"][0].get<double>(), fine["s_range"][1].get<double>()}
+          : std::pair<double, double>{d.points.front().s, d.points.back().s};
+  out["estimators"] = sieve_estimators(d, fines_s, mpf);
   return out;
 }
 

@@ -51,7 +51,12 @@ Fragment size analysis of sieving data or a fragment list (FILE '-' reads stdin)
   --x-min MM        sieve data: smallest mesh to use (smaller meshes dropped).
   --law L           auto (default: every variant of Eq. 3.1 and 3.2, chosen by AICc), eq3_1,
                     eq3_2, or none.
-  --json            print the analysis object (fit, regions, n_s, mpf, swebrec) as JSON.
+  --json            print the analysis object (fit, regions, estimators, n_s, mpf, swebrec)
+                    as JSON.
+Also printed: the thesis's own estimators (estimators in --json): Paper IV's fines regression
+ln n = ln C1 − α ln s − s/s_f (unweighted and with weights 1/√(ln s); fragments: 1 <= s <= 100,
+sieve: the fine region), Paper III's Eq. 3 fit of the MPF (crushing, branching-merging and
+boulder mass fractions, r_max) and, for fragments, Paper II's slope of n(s) over 1 <= s <= 100.
   --plot FILE       write the log-log n(s) and MPF plot (SVG; .png via rsvg-convert/convert).
 Region ln C uses the Appendix A prefactor C = 1 (the thesis's ln C is this + ln 1e5).
 Exit status: 0 ok, 2 bad input.
@@ -79,6 +84,38 @@ std::string fmt(const nlohmann::json& v, int prec = 4) {
   std::ostringstream o;
   o << std::setprecision(prec) << v.get<double>();
   return o.str();
+}
+
+/// The thesis's estimators (engine/analysis/estimators.h), one line each.
+void print_estimators(const nlohmann::json& e, std::ostream& out) {
+  out << "\nThesis estimators:\n";
+  auto failed = [&](const nlohmann::json& j) {
+    if (j.value("status", "") == "ok") return false;
+    out << "failed (" << j.value("reason", "") << ")\n";
+    return true;
+  };
+  if (e.contains("fines_regression")) {
+    for (const auto* j : {&e["fines_regression"], &e["fines_regression"]["weighted"]}) {
+      out << "  fines regression (Paper IV Table IV, " << j->value("weighting", "") << "): ";
+      if (failed(*j)) continue;
+      out << "alpha " << fmt((*j)["alpha"]) << " ± " << fmt((*j)["alpha_err"], 2) << ", s_f "
+          << fmt((*j)["s_f"]) << " ± " << fmt((*j)["s_f_err"], 2) << ", s " << fmt((*j)["s_range"][0])
+          << "–" << fmt((*j)["s_range"][1]) << "\n";
+    }
+  }
+  if (e.contains("mpf_eq3")) {
+    const auto& m = e["mpf_eq3"];
+    out << "  MPF Eq. 3 (Paper III Table 2): ";
+    if (!failed(m))
+      out << "crushing " << fmt(m["crushing"], 3) << ", branching-merging "
+          << fmt(m["branching_merging"], 3) << " (< 10 particles " << fmt(m["branching_merging_lt10"], 3)
+          << "), boulders " << fmt(m["boulders"], 3) << ", r_max " << fmt(m["r_max_mm"]) << " mm\n";
+  }
+  if (e.contains("crushing_slope")) {
+    const auto& c = e["crushing_slope"];
+    out << "  crushing slope (Paper II, 1 <= s <= 100): ";
+    if (!failed(c)) out << "beta " << fmt(c["beta"]) << " ± " << fmt(c["beta_err"], 2) << "\n";
+  }
 }
 
 void print_table(const nlohmann::json& a, const std::string& file, const std::string& kind,
@@ -155,6 +192,7 @@ void print_table(const nlohmann::json& a, const std::string& file, const std::st
       out << ", R² " << fmt(s["r2"]) << "\n";
     }
   }
+  if (a.contains("estimators")) print_estimators(a["estimators"], out);
   std::vector<std::string> w;
   for (const auto* src : {&r["warnings"], &f["warnings"]})
     if (src->is_array())
