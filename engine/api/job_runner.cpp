@@ -14,6 +14,7 @@
 #include "engine/analysis/fit_options.h"
 #include "engine/api/bands.h"
 #include "engine/api/disk_analysis.h"
+#include "engine/api/grinding_analysis.h"
 #include "engine/api/load_factory.h"
 #include "engine/api/rank_split.h"
 #include "engine/api/run_files.h"
@@ -70,6 +71,7 @@ struct ReplicaOutcome {
   std::uint64_t state_hash = 0;
   RunOutcome run;
   json disk;  // disk scenes: radial cracks, crushed zone (engine/api/disk_analysis.h)
+  json grinding;  // grinding loads: whole-body and half-body spin (grinding_analysis.h)
 
   json to_json() const {
     return {{"scene_summary", scene_summary},
@@ -86,7 +88,8 @@ struct ReplicaOutcome {
             {"state_hash", state_hash},
             {"run", {{"status", to_string(run.status)}, {"reason", run.reason},
                      {"energy", run.energy.to_json()}, {"max_balance_error", run.max_balance_error}}},
-            {"disk", disk}};
+            {"disk", disk},
+            {"grinding", grinding}};
   }
   static ReplicaOutcome from_json(const json& j) {
     ReplicaOutcome o;
@@ -116,6 +119,7 @@ struct ReplicaOutcome {
     o.run.energy = EnergyAccount::from_json(r.at("energy"));
     o.run.max_balance_error = r.at("max_balance_error").get<double>();
     o.disk = j.at("disk");
+    o.grinding = j.value("grinding", json());
     return o;
   }
 };
@@ -382,8 +386,13 @@ ReplicaOutcome JobRunner::run_replica(int rep) {
   // Band membership is where a particle started: taken before the run moves it.
   const std::vector<double> distance0_m =
       bands_ && root_ ? axial_distances_m(model.particles) : std::vector<double>{};
+  const bool grinding = job_["load"]["kind"] == "grinding";
+  const double grinding_mid_m = grinding ? z_extent_mid_m(model.particles) : 0.0;
   std::optional<DiskRecorder> disk0;
-  if (job_["scene"]["kind"] == "disk" && root_) disk0.emplace(job_["scene"], model);
+  // The compressive measure records every bond of the whole lattice: one process only.
+  if (job_["scene"]["kind"] == "disk" && root_)
+    disk0.emplace(job_["scene"], model,
+                  split_ ? 0.0 : job_["analysis"]["compressive_strength_MPa"].get<double>() * 1e6);
   const json& load = job_["load"];
   if (load["kind"] == "expansion") set_expansion_velocity(model.particles, load["strain_rate_per_s"].get<double>());
 
@@ -435,6 +444,8 @@ ReplicaOutcome JobRunner::run_replica(int rep) {
   Simulation sim(part ? part->model() : model, settings);
   if (part) sim.set_exchange(&part->exchange());
   for (auto& l : loads) sim.add_load(std::move(l));
+  if (disk0)
+    if (std::unique_ptr<Load> recorder = disk0->recorder()) sim.add_load(std::move(recorder));
 
   EverySchedule history_at(history_every_s_, o.dt_s, total, true);
   EverySchedule checkpoint_at(checkpoint_every_s_, o.dt_s, total, false);
@@ -528,6 +539,7 @@ ReplicaOutcome JobRunner::run_replica(int rep) {
     vtk_ = vtk->to_json();
   }
   if (disk0) o.disk = disk0->measure(model);
+  if (grinding) o.grinding = body_spin(model.particles, 0, 0, grinding_mid_m).to_json();
   total_particle_steps_ += o.steps * o.particles;
 
   const analysis::FragmentLabels labels =
@@ -578,8 +590,10 @@ json JobRunner::result_document() const {
                     {"energy_balance_error", o.energy.balance_error},
                     {"status", to_string(o.run.status)}});
     if (!o.disk.is_null()) reps.back()["disk"] = o.disk;
+    if (!o.grinding.is_null()) reps.back()["grinding"] = o.grinding;
   }
   if (!first.disk.is_null()) result["disk"] = first.disk;
+  if (!first.grinding.is_null()) result["grinding"] = first.grinding;
   result["replicas"] = reps;
   result["state_hash"] = hex64(combined_hash);
   const double wall = wall_s();

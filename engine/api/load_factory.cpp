@@ -98,8 +98,11 @@ std::unique_ptr<Load> borehole(const json& load, const json& scene, const Model&
   s.pulse_duration_s = load["pulse_duration_us"].get<double>() * kUs;
   s.post_fraction = load["post_fraction"].get<double>();
   s.post_duration_s = load["post_duration_us"].get<double>() * kUs;
-  s.post_scope = load["post_scope"] == "borehole_wall" ? PostPeakScope::borehole_wall
-                                                       : PostPeakScope::all_particles;
+  const std::string scope = load["post_scope"].get<std::string>();
+  s.post_scope = scope == "borehole_wall"  ? PostPeakScope::borehole_wall
+                 : scope == "bonded_only"  ? PostPeakScope::bonded_only
+                 : scope == "crack_faces"  ? PostPeakScope::crack_faces
+                                           : PostPeakScope::all_particles;
   const double P_peak_Pa = load["P_peak_MPa"].get<double>() * kMPa;
   BoreholePressure::PressureFn history;
   if (load["history"] == "pulse") {
@@ -109,7 +112,8 @@ std::unique_ptr<Load> borehole(const json& load, const json& scene, const Model&
     tm.P_peak_Pa = P_peak_Pa;
     history = TrivinoMohanty(tm);
   }
-  return std::make_unique<BoreholePressure>(model.particles, s, std::move(history), P_peak_Pa);
+  return std::make_unique<BoreholePressure>(model.particles, s, std::move(history), P_peak_Pa,
+                                            &model.beams, model.material.strain_threshold);
 }
 
 std::unique_ptr<Load> crack_pressure(const json& load, const json& scene, const Model& model) {
@@ -167,6 +171,8 @@ std::vector<std::unique_ptr<Load>> job_loads(const json& job, Model& model) {
     GrindingSettings s;
     s.axial_rate_m_per_s3 = load["axial_rate_N_per_kg_s"].get<double>();
     s.tangential_rate_m_per_s3 = load["tangential_rate_N_per_kg_s"].get<double>();
+    s.torsion = load["torsion"] == "uniform" ? GrindingTorsion::uniform
+                                             : GrindingTorsion::opposite_halves;
     out.push_back(with_job_pointers(
         [&]() -> std::unique_ptr<Load> { return std::make_unique<Grinding>(model.particles, s); }));
   } else if (kind == "crack_pressure") {

@@ -13,7 +13,8 @@ using load_checks::num;
 using load_checks::require;
 
 BoreholePressure::BoreholePressure(const ParticleStore& p, const BoreholeSettings& s,
-                                   PressureFn pressure_Pa, double P_peak_Pa)
+                                   PressureFn pressure_Pa, double P_peak_Pa,
+                                   const BeamStore* beams, double strain_threshold)
     : s_(s), pressure_(std::move(pressure_Pa)) {
   require(s.hole_radius_m > 0 && std::isfinite(s.hole_radius_m), "hole_radius_m", s.hole_radius_m,
           "> 0");
@@ -63,29 +64,27 @@ BoreholePressure::BoreholePressure(const ParticleStore& p, const BoreholeSetting
   wall_end_s_ = *std::max_element(wall_arrival_s_.begin(), wall_arrival_s_.end()) + wall_window;
   wall_work_.resize(wall_.size());
 
-  if (s.post_scope == PostPeakScope::all_particles && P_post_Pa_ > 0 && s.post_duration_s > 0) {
+  if (s.post_scope != PostPeakScope::borehole_wall && P_post_Pa_ > 0 && s.post_duration_s > 0) {
+    std::vector<std::uint32_t> pushed;
+    std::vector<double> start;
     for (std::uint32_t i = 0; i < p.size(); ++i) {
       const double rho = std::hypot(p.px[i] - s.axis_x_m, p.py[i] - s.axis_y_m);
       if (rho < 1e-9 * s.hole_radius_m) continue;  // on the axis: no radial direction
-      post_.push_back(i);
-      post_start_s_.push_back(arrival_time_s(p.pz[i]) + s.pulse_duration_s);
-      post_area_m2_.push_back(M_PI * p.radius[i] * p.radius[i]);
-      post_end_s_ = std::max(post_end_s_, post_start_s_.back() + s.post_duration_s);
+      pushed.push_back(i);
+      start.push_back(arrival_time_s(p.pz[i]) + s.pulse_duration_s);
     }
-    post_work_.resize(post_.size());
+    post_.emplace(p, s.post_scope, P_post_Pa_, std::move(pushed), std::move(start),
+                  s.post_duration_s, beams, strain_threshold,
+                  PostPeakRegion{s.axis_x_m, s.axis_y_m, s.hole_radius_m, depth});
   }
-  if (post_.empty()) post_closed_ = true;
 }
 
-void BoreholePressure::renumber(const ParticleRenumbering& r, const Model&) {
+void BoreholePressure::renumber(const ParticleRenumbering& r, const Model& m) {
   // The tributary area, the window ends and the charge geometry came from the whole wall.
   const std::vector<std::size_t> wall_kept = r.apply(wall_);
   keep_entries(wall_arrival_s_, wall_kept);
   wall_work_.keep(wall_kept);
-  const std::vector<std::size_t> post_kept = r.apply(post_);
-  keep_entries(post_start_s_, post_kept);
-  keep_entries(post_area_m2_, post_kept);
-  post_work_.keep(post_kept);
+  if (post_) post_->renumber(r, m);
 }
 
 double BoreholePressure::arrival_time_s(double z_m) const {
@@ -119,37 +118,32 @@ void BoreholePressure::apply(double t_s, ParticleStore& p) {
     }
     if (t_s > wall_end_s_) wall_closed_ = true;
   }
-  if (!post_closed_) {
-    for (std::size_t k = 0; k < post_.size(); ++k) {
-      const std::uint32_t i = post_[k];
-      const double t_local = t_s - post_start_s_[k];
-      const bool on = t_local >= 0 && t_local < s_.post_duration_s;
-      const Vec3 f = on ? (P_post_Pa_ * post_area_m2_[k]) * radial_unit(p, i) : Vec3{};
-      post_work_.record(k, f, p.position(i));
-      p.fx[i] += f.x;
-      p.fy[i] += f.y;
-      p.fz[i] += f.z;
-    }
-    if (t_s > post_end_s_) post_closed_ = true;
-  }
+  if (post_) post_->apply(t_s, p);
 }
 
-}  // namespace brisance
-
-namespace brisance {
 
 void BoreholePressure::save_state(StateWriter& out) const {
+  // Layout: wall closed, post closed, wall work, post work (an empty meter without a push).
   out.put(wall_closed_);
-  out.put(post_closed_);
+  out.put(post_ ? post_->closed() : true);
   wall_work_.save_state(out);
-  post_work_.save_state(out);
+  if (post_)
+    post_->save_work(out);
+  else
+    WorkMeter().save_state(out);
 }
 
 void BoreholePressure::restore_state(StateReader& in) {
   in.get(wall_closed_);
-  in.get(post_closed_);
+  bool post_closed = true;
+  in.get(post_closed);
   wall_work_.restore_state(in);
-  post_work_.restore_state(in);
+  if (post_) {
+    post_->restore_work(in, post_closed);
+  } else {
+    WorkMeter none;
+    none.restore_state(in);
+  }
 }
 
 }  // namespace brisance

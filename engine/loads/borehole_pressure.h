@@ -18,7 +18,8 @@
 //  - the post-peak pressure P_post = post_fraction · P_peak starts when the pulse at that
 //    height ends (t_arrival + pulse_duration) and lasts post_duration_s. Scope all_particles
 //    (Paper I: "drives all the particles outwards") pushes every particle radially with
-//    P_post × its cross-section πr², timed by its height clamped to the charge; scope
+//    P_post × its cross-section πr², timed by its height clamped to the charge; bonded_only and
+//    crack_faces restrict or redirect that push (engine/loads/post_peak_push.h); scope
 //    borehole_wall applies P_post as a wall pressure on the wall particles only.
 //    The all_particles push gives each particle the acceleration 3·P_post/(4ρr), ∝ 1/diameter:
 //    post_fraction is tied to the resolution it was calibrated at (the lab cylinder at 3 mm and
@@ -29,14 +30,14 @@
 #include <cstdint>
 #include <functional>
 #include <limits>
+#include <optional>
 #include <vector>
 
 #include "engine/kernel/load.h"
+#include "engine/loads/post_peak_push.h"
 #include "engine/loads/work_meter.h"
 
 namespace brisance {
-
-enum class PostPeakScope { all_particles, borehole_wall };
 
 struct BoreholeSettings {
   double axis_x_m = 0, axis_y_m = 0;
@@ -60,19 +61,28 @@ class BoreholePressure : public Load {
   using PressureFn = std::function<double(double t_local_s)>;
   /// `pressure_Pa` is the history p(t_local) (TrivinoMohanty, RectangularPulse or any callable);
   /// `P_peak_Pa` scales the post-peak pressure. Particle lists are fixed here: the particles
-  /// must not be renumbered afterwards. Throws InputError for bad settings or an empty wall.
+  /// must not be renumbered afterwards. `beams` and `strain_threshold` (ε_crit) serve the
+  /// post_scope bonded_only and crack_faces (borrowed; see PostPeakPush). Throws InputError for
+  /// bad settings or an empty wall.
   BoreholePressure(const ParticleStore& p, const BoreholeSettings& s, PressureFn pressure_Pa,
-                   double P_peak_Pa);
+                   double P_peak_Pa, const BeamStore* beams = nullptr,
+                   double strain_threshold = 3e-4);
   void apply(double t_s, ParticleStore& p) override;
   double work_J() const override { return work().value(); }
   ExactSum work() const override {
     ExactSum w = wall_work_.work();
-    w += post_work_.work();
+    if (post_) w += post_->work();
     return w;
   }
+  /// Over ranks: scopes all_particles and borehole_wall only (the others need the whole
+  /// lattice's bonds; they throw RunError).
   void renumber(const ParticleRenumbering& r, const Model& m) override;
   void save_state(StateWriter& out) const override;
   void restore_state(StateReader& in) override;
+  /// Work of the post-peak push alone (0 for scope borehole_wall, booked with the wall), J.
+  double post_work_J() const { return post_ ? post_->work().value() : 0.0; }
+  /// Particles the post-peak push acted on at the last step.
+  std::size_t post_pushed() const { return post_ ? post_->pushed() : 0; }
 
   const std::vector<std::uint32_t>& wall_particles() const { return wall_; }
   double wall_area_m2() const { return wall_area_m2_; }
@@ -91,11 +101,10 @@ class BoreholePressure : public Load {
   double z_charge_end_m_ = 0, wall_area_m2_ = 0, tributary_m2_ = 0;
   std::vector<std::uint32_t> wall_;
   std::vector<double> wall_arrival_s_;
-  std::vector<std::uint32_t> post_;  // scope all_particles only
-  std::vector<double> post_start_s_, post_area_m2_;
-  double wall_end_s_ = 0, post_end_s_ = 0;
-  bool wall_closed_ = false, post_closed_ = false;
-  WorkMeter wall_work_, post_work_;
+  std::optional<PostPeakPush> post_;  // every scope but borehole_wall
+  double wall_end_s_ = 0;
+  bool wall_closed_ = false;
+  WorkMeter wall_work_;
 };
 
 }  // namespace brisance

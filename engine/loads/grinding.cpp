@@ -25,6 +25,18 @@ Grinding::Grinding(const ParticleStore& p, const GrindingSettings& s) : s_(s) {
   }
   if (std::isnan(s_.z_mid_m)) s_.z_mid_m = 0.5 * (zlo + zhi);
   z_tol_m_ = p.size() ? 1e-9 * (zhi - zlo) : 0.0;
+  if (s_.torsion == GrindingTorsion::opposite_halves) {
+    // Torque of the unit tangential acceleration per half: Σ m ρ.
+    double above = 0, below = 0;
+    for (std::size_t k = 0; k < particles_.size(); ++k) {
+      const std::uint32_t i = particles_[k];
+      const double dz = p.pz[i] - s_.z_mid_m;
+      const double mr = mass_kg_[k] * std::hypot(p.px[i] - s_.axis_x_m, p.py[i] - s_.axis_y_m);
+      if (dz > z_tol_m_) above += mr;
+      if (dz < -z_tol_m_) below += mr;
+    }
+    lower_weight_ = below > 0 ? above / below : 0.0;
+  }
   work_.resize(particles_.size());
 }
 
@@ -38,8 +50,11 @@ void Grinding::apply(double t_s, ParticleStore& p) {
     const double fz = std::abs(dz) > z_tol_m_ ? (dz > 0 ? -m * a_axial : m * a_axial) : 0.0;
     const double dx = p.px[i] - s_.axis_x_m, dy = p.py[i] - s_.axis_y_m;
     const double rho = std::hypot(dx, dy);
-    // Clockwise seen from +z: −θ̂ = (dy, −dx)/ρ.
-    const double s = rho > 0 ? m * a_tan / rho : 0.0;
+    // Clockwise seen from +z: −θ̂ = (dy, −dx)/ρ; the lower half the other way when opposite.
+    double h = 1;
+    if (s_.torsion == GrindingTorsion::opposite_halves)
+      h = dz > z_tol_m_ ? 1.0 : (dz < -z_tol_m_ ? -lower_weight_ : 0.0);
+    const double s = rho > 0 ? h * m * a_tan / rho : 0.0;
     const Vec3 f{s * dy, -s * dx, fz};
     work_.record(k, f, p.position(i));
     p.fx[i] += f.x;

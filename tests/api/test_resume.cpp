@@ -45,6 +45,14 @@ std::vector<Case> cases() {
   blast["run"]["t_end_us"] = 6;
   blast["replicas"] = 2;  // the band sums carry over from the first packing
   c.push_back({"borehole_quiet_mantle_bands", blast});
+  // The post-peak push's scopes that read the beams (their sets are rebuilt at every step).
+  for (const char* scope : {"bonded_only", "crack_faces"}) {
+    json push = small_jobs::small_blast();
+    push["run"]["t_end_us"] = 6;
+    push["load"]["post_scope"] = scope;
+    push["load"]["post_fraction"] = 0.05;
+    c.push_back({scope, push});
+  }
   for (const char* kind : {"inflation", "grinding"}) c.push_back({kind, small_jobs::tiny_body_force(kind)});
   json disk = example("disk");
   disk["scene"]["diameter_mm"] = 30;
@@ -79,8 +87,10 @@ class Resume : public ::testing::Test {
     EXPECT_EQ(got["broken_beams"], want["broken_beams"]) << what;
     EXPECT_EQ(got["fragments"], want["fragments"]) << what;
     EXPECT_EQ(got["replicas"].size(), want["replicas"].size()) << what;
-    if (want.contains("bands")) {
-      EXPECT_EQ(got["bands"], want["bands"]) << what;
+    for (const char* k : {"bands", "disk", "grinding"}) {
+      if (want.contains(k)) {
+        EXPECT_EQ(got[k], want[k]) << what << ": " << k;
+      }
     }
     for (const auto& [column, values] : want["history"].items()) {
       if (column != "wall_s") {

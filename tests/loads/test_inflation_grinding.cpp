@@ -62,6 +62,7 @@ TEST(Grinding, AxialCompressionTowardsTheMidPlaneAndClockwiseTorsion) {
   GrindingSettings s;
   s.axial_rate_m_per_s3 = 1e9;
   s.tangential_rate_m_per_s3 = 3e9;
+  s.torsion = GrindingTorsion::uniform;
   Grinding load(p, s);
   EXPECT_NEAR(load.z_mid_m(), 3e-3, 1e-15);
   for (double t : {1e-6, 2e-6}) {
@@ -81,6 +82,43 @@ TEST(Grinding, AxialCompressionTowardsTheMidPlaneAndClockwiseTorsion) {
       EXPECT_LT(cross(r, ft).z, 0.0);
     }
   }
+}
+
+TEST(Grinding, OppositeHalvesTwistAgainstEachOtherWithoutNetTorque) {
+  ParticleStore p = rings();
+  // One more ring above the mid-plane, farther out: the halves are no longer alike.
+  test::add_rings(p, 6e-3, 24, 1, 1e-3);
+  for (std::size_t i = p.size() - 24; i < p.size(); ++i) p.pz[i] = 5.0e-3;
+  GrindingSettings s;
+  s.axial_rate_m_per_s3 = 0;
+  s.tangential_rate_m_per_s3 = 2e9;
+  Grinding load(p, s);
+  EXPECT_GT(load.lower_half_weight(), 1.0);
+  test::clear_forces(p);
+  load.apply(1e-6, p);
+  double torque = 0, upper = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const double tz = p.px[i] * p.fy[i] - p.py[i] * p.fx[i];
+    torque += tz;
+    const double dz = p.pz[i] - load.z_mid_m();
+    if (dz > 0) {
+      EXPECT_LT(tz, 0.0) << i;  // clockwise above
+      upper += tz;
+    }
+    if (dz < 0) {
+      EXPECT_GT(tz, 0.0) << i;  // counter-clockwise below
+    }
+  }
+  EXPECT_NEAR(torque, 0.0, 1e-12 * std::abs(upper));
+  // The earlier, uniform torsion has the net torque of both halves.
+  GrindingSettings u = s;
+  u.torsion = GrindingTorsion::uniform;
+  Grinding uniform(p, u);
+  test::clear_forces(p);
+  uniform.apply(1e-6, p);
+  double net = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) net += p.px[i] * p.fy[i] - p.py[i] * p.fx[i];
+  EXPECT_LT(net, 1.5 * upper);
 }
 
 TEST(Grinding, ForcesGrowLinearlyAndDoPositiveWork) {
