@@ -122,7 +122,6 @@ nlohmann::json analyze_fragments(const std::vector<std::uint64_t>& sizes,
     fr["largest_mass_fraction"] = nullptr;
     fr["n_s"] = nlohmann::json::array();
     fr["mpf"] = nlohmann::json::array();
-    out["n_s"] = nlohmann::json::array();
     out["fit"] = {{"status", "failed"}, {"reason", "no fragments"}, {"selected", nullptr},
                   {"converged", false}, {"warnings", {"no fragments"}}};
     out["regions"] = {{"method", "none"}, {"fine", {{"status", "failed"}, {"reason", "no fragments"}}},
@@ -137,9 +136,7 @@ nlohmann::json analyze_fragments(const std::vector<std::uint64_t>& sizes,
   fr["n_s"] = ns_json(d);
   const auto mpf = mpf_curve(x_mm, volumes_m3);
   fr["mpf"] = mpf_json(mpf);
-  out["n_s"] = fr["n_s"];
   out["n_s_bins"] = ns_bins_json(d);
-  out["mpf"] = fr["mpf"];
   add_fits(out, d, o);
   out["swebrec"] = swebrec_json(mpf);
   return out;

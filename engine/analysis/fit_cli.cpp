@@ -10,6 +10,7 @@
 
 #include "engine/analysis/fit_api.h"
 #include "engine/analysis/fit_options.h"
+#include "engine/analysis/plot_file.h"
 #include "engine/common/error.h"
 
 namespace brisance::analysis {
@@ -52,7 +53,7 @@ Fragment size analysis of sieving data or a fragment list (FILE '-' reads stdin)
   --law L           auto (default: every variant of Eq. 3.1 and 3.2, chosen by AICc), eq3_1,
                     eq3_2, or none.
   --json            print the analysis object (fit, regions, n_s, mpf, swebrec) as JSON.
-  --plot FILE       write the log-log n(s) and MPF plot (SVG; .png via rsvg-convert/convert).
+  --plot FILE       write the log-log n(s) and MPF plot (FILE.svg, or FILE.png via rsvg-convert).
 Region ln C uses the Appendix A prefactor C = 1 (the thesis's ln C is this + ln 1e5).
 Exit status: 0 ok, 2 bad input.
 )";
@@ -83,7 +84,8 @@ std::string fmt(const nlohmann::json& v, int prec = 4) {
 
 void print_table(const nlohmann::json& a, const std::string& file, const std::string& kind,
                  std::ostream& out) {
-  out << "brisance fit " << file << " (" << kind << ", " << a["n_s"].size() << " n(s) points)\n\n";
+  const auto& n_s = a.contains("fragments") ? a["fragments"]["n_s"] : a["n_s"];
+  out << "brisance fit " << file << " (" << kind << ", " << n_s.size() << " n(s) points)\n\n";
   const auto& r = a["regions"];
   out << "Regions (" << r.value("method", "") << ")   slope      ±err    lnC      n   R²       window mm\n";
   for (const char* name : {"fine", "intermediate", "boulders"}) {
@@ -265,26 +267,7 @@ int run_fit_command(const std::vector<std::string>& args, std::ostream& out, std
       parse_fragment_csv(text, p, v);
       a = analyze_fragments(p, v, o);
     }
-    if (!plot.empty()) {
-      const std::string svg = plot_svg(a);
-      const bool png = plot.size() > 4 && plot.substr(plot.size() - 4) == ".png";
-      const std::string svg_path = png ? plot + ".tmp.svg" : plot;
-      {
-        std::ofstream f(svg_path, std::ios::binary);
-        if (!f) throw InputError("--plot", "cannot write '" + svg_path + "'");
-        f << svg;
-      }
-      if (png) {
-        // Conversion by whichever converter the machine has; the SVG stays if none works.
-        const std::string q = "'" + svg_path + "' ";
-        const std::string cmd = "(rsvg-convert -o '" + plot + "' " + q + "|| convert " + q + "'" +
-                                plot + "') >/dev/null 2>&1";
-        if (std::system(cmd.c_str()) != 0)
-          throw InputError("--plot", "no SVG→PNG converter (rsvg-convert, convert) worked; "
-                                     "the SVG is in '" + svg_path + "'");
-        std::remove(svg_path.c_str());
-      }
-    }
+    if (!plot.empty()) write_plot(plot, plot_svg(a), "--plot");
     if (json) {
       out << a.dump(2) << "\n";
     } else {

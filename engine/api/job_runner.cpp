@@ -14,6 +14,7 @@
 #include "engine/analysis/fit_options.h"
 #include "engine/api/bands.h"
 #include "engine/api/disk_analysis.h"
+#include "engine/api/fragment_table.h"
 #include "engine/api/load_factory.h"
 #include "engine/api/rank_split.h"
 #include "engine/api/run_files.h"
@@ -21,13 +22,15 @@
 #include "engine/common/stage_monitor.h"
 #include "engine/common/utc_time.h"
 #include "engine/common/version.h"
+#include "engine/io/atomic_file.h"
 #include "engine/io/history.h"
+#include "engine/io/job_applicability.h"
 #include "engine/io/job_schema.h"
 #include "engine/io/vtk_writer.h"
 #include "engine/kernel/run_loop.h"
 #include "engine/kernel/stable_timestep.h"
 #include "engine/loads/initial_velocity.h"
-#include "engine/scene/scene_builder.h"
+#include "engine/api/scene_source.h"
 
 namespace brisance {
 
@@ -138,6 +141,7 @@ class JobRunner {
   [[noreturn]] void cancelled_while_building(const Cancelled& c);
   void write_final_progress(const char* status);
   json result_document() const;
+  void write_fragment_table(json& result) const;
   void event(EventLevel level, const std::string& message) const {
     if (control_.on_event) control_.on_event(level, message);
   }
@@ -163,6 +167,8 @@ class JobRunner {
   std::uint64_t total_particle_steps_ = 0;
   History history_;
   std::optional<HistoryFile> history_file_;
+  FragmentTable fragments_;     // DIR/fragments.csv
+  json warnings_ = json::array();  // the result's "warnings"
   json vtk_ = nullptr;          // the result's "vtk"
   json decomposition_ = nullptr;  // a split run's ranks (RankPart::summary)
   json resumes_ = json::array();  // provenance: every resume of this run
@@ -211,6 +217,8 @@ JobRunner::JobRunner(const json& job, const RunControl& control, std::optional<C
   for (const auto& o : st.at("completed")) outcomes_.push_back(ReplicaOutcome::from_json(o));
   sizes_ = st.at("sizes").get<std::vector<std::uint64_t>>();
   volumes_ = st.at("volumes").get<std::vector<double>>();
+  if (st.contains("fragment_table")) fragments_ = FragmentTable::from_json(st.at("fragment_table"));
+  warnings_ = st.value("warnings", json::array());
   if (bands_ && !st.at("bands").is_null()) bands_->restore_sums(st.at("bands"));
   total_particle_steps_ = st.at("total_particle_steps").get<std::uint64_t>();
   history_ = History::from_rows_json(st.at("history"));
@@ -251,6 +259,8 @@ bool JobRunner::save_checkpoint(int rep, const Model& model, const Simulation& s
              {"completed", completed},
              {"sizes", sizes_},
              {"volumes", volumes_},
+             {"fragment_table", fragments_.to_json()},
+             {"warnings", warnings_},
              {"bands", bands_ ? bands_->sums() : json(nullptr)},
              {"total_particle_steps", total_particle_steps_},
              {"history", history_.rows_json()},
@@ -372,7 +382,7 @@ ReplicaOutcome JobRunner::run_replica(int rep) {
   try {
     // The builder's oneTBB work stays within the job's thread count.
     tbb::task_arena arena(threads_);
-    model = arena.execute([&] { return build_scene(job_["scene"], material_, seed_ + rep, &summary, monitor); });
+    model = arena.execute([&] { return build_job_scene(job_, material_, seed_ + rep, &summary, monitor); });
   } catch (const Cancelled& c) {
     cancelled_while_building(c);
   }
@@ -410,6 +420,17 @@ ReplicaOutcome JobRunner::run_replica(int rep) {
     throw InputError("/run/dt_safety", m.str());
   }
   o.dt_s = dt_safety * o.dt.dt_crit_s;
+  const bool warned = std::any_of(warnings_.begin(), warnings_.end(), [](const json& w) {
+    return w.get<std::string>().rfind("unsafe:", 0) == 0;
+  });
+  if (dt_safety > 1 && !warned) {  // once per run: the first replica's numbers
+    std::ostringstream m;
+    m << "unsafe: run.dt_safety = " << dt_safety << " puts dt = " << o.dt_s << " s above the critical time step "
+      << o.dt.dt_crit_s << " s, where the leapfrog is unstable; \"unsafe\": true allowed it, so check the "
+      << "energy balance before trusting this result";
+    warnings_.push_back(m.str());
+    event(EventLevel::warning, m.str());
+  }
   const std::uint64_t total = step_at(t_end_s_, o.dt_s);
   // Snapshots show the first packing only.
   std::optional<VtkSchedule> vtk = rep == 0 && control_.snapshots
@@ -539,6 +560,7 @@ ReplicaOutcome JobRunner::run_replica(int rep) {
     vol[labels.fragment_of[i]] += 4.0 / 3.0 * M_PI * r * r * r;
   }
   if (bands_) add_packing(*bands_, distance0_m, model.particles, labels);
+  fragments_.add(rep, labels, model.particles, material_.density_kg_m3);
   sizes_.insert(sizes_.end(), labels.size.begin(), labels.size.end());
   volumes_.insert(volumes_.end(), vol.begin(), vol.end());
   return o;
@@ -548,7 +570,8 @@ json JobRunner::result_document() const {
   json result;
   result["status"] = "succeeded";
   result["error"] = nullptr;
-  result["job"] = job_;
+  // Only the fields that shaped this run: the echo, validated again, runs the same simulation.
+  result["job"] = applicable_job(job_);
   result["provenance"] = {{"version", version()}, {"git_commit", git_commit()},
                           {"seed", seed_},        {"threads", threads_},
                           {"ranks", split_ ? split_->ranks() : 1},
@@ -613,7 +636,20 @@ json JobRunner::result_document() const {
   if (!vtk_.is_null()) result["vtk"] = vtk_;
   if (!decomposition_.is_null()) result["decomposition"] = decomposition_;
   result["history"] = history_.to_json();
+  if (!warnings_.empty()) result["warnings"] = warnings_;
   return result;
+}
+
+void JobRunner::write_fragment_table(json& result) const {
+  if (dir_.empty() || fragments_.size() == 0) return;
+  try {
+    AtomicFile f(dir_ / run_files::kFragments);
+    f.write(fragments_.csv());
+    f.commit();
+    result["fragments"]["table_csv"] = run_files::kFragments;
+  } catch (const InputError& e) {
+    event(EventLevel::warning, std::string("fragments.csv not written: ") + e.what());
+  }
 }
 
 json JobRunner::run() {
@@ -629,6 +665,7 @@ json JobRunner::run() {
     return json::object();
   }
   json result = result_document();
+  write_fragment_table(result);
   const RunOutcome& last = outcomes_.back().run;
   if (last.status == RunStatus::cancelled) {
     write_final_progress("cancelled");

@@ -2,7 +2,9 @@
 
 #include <fstream>
 
+#include "engine/common/error.h"
 #include "engine/io/atomic_file.h"
+#include "engine/io/json_file.h"
 
 namespace brisance::run_files {
 
@@ -11,7 +13,7 @@ namespace fs = std::filesystem;
 std::size_t clear_outputs(const fs::path& dir) {
   std::size_t removed = 0;
   std::error_code ec;
-  for (const char* name : {kResult, kHistory, kProgress, kCheckpoint, kPvd})
+  for (const char* name : {kResult, kHistory, kFragments, kProgress, kCheckpoint, kPvd})
     if (fs::remove(dir / name, ec)) ++removed;
   if (fs::is_directory(dir / kVtkDir, ec))
     for (const auto& f : fs::directory_iterator(dir / kVtkDir, ec)) {
@@ -43,6 +45,19 @@ std::optional<Progress> read_progress(const fs::path& dir) {
   p.step = doc.value("step", std::uint64_t{0});
   p.replica = doc.value("replica", 0);
   return p;
+}
+
+std::optional<nlohmann::json> finished_result(const fs::path& dir, const std::string& job_hash) {
+  std::error_code ec;
+  if (!fs::is_regular_file(dir / kResult, ec)) return std::nullopt;
+  try {
+    nlohmann::json r = read_json_file(dir / kResult);
+    if (r.value("status", "") == "succeeded" && r.contains("provenance") &&
+        r["provenance"].value("job_hash", "") == job_hash)
+      return r;
+  } catch (const InputError&) {
+  }
+  return std::nullopt;
 }
 
 }  // namespace brisance::run_files

@@ -3,6 +3,7 @@
 //   result.json     the result document (written by the caller when the run ends)
 //   log.txt         the run log (the CLI: command line, build, host, progress, events)
 //   history.csv     the time series (engine/io/history.h)
+//   fragments.csv   every fragment at the end (engine/api/fragment_table.h)
 //   progress.json   the latest progress report, rewritten atomically (below)
 //   checkpoint.bin  the state to resume from (engine/io/checkpoint.h); present only while the
 //                   run is unfinished
@@ -10,6 +11,7 @@
 #include <cstddef>
 #include <filesystem>
 #include <optional>
+#include <string>
 
 #include <nlohmann/json.hpp>
 
@@ -20,6 +22,7 @@ namespace brisance::run_files {
 inline constexpr const char* kResult = "result.json";
 inline constexpr const char* kLog = "log.txt";
 inline constexpr const char* kHistory = "history.csv";
+inline constexpr const char* kFragments = "fragments.csv";
 inline constexpr const char* kProgress = "progress.json";
 inline constexpr const char* kCheckpoint = "checkpoint.bin";
 inline constexpr const char* kPvd = "snapshots.pvd";
@@ -40,5 +43,9 @@ void write_progress(const std::filesystem::path& dir, const nlohmann::json& prog
 /// The progress last written to `dir` (for a watcher outside the run's process: the job
 /// service's executors), or nullopt when there is none yet or it cannot be read.
 std::optional<Progress> read_progress(const std::filesystem::path& dir);
+
+/// The result `dir` holds when it is the finished, succeeded run of the job with `job_hash`
+/// (so `run --resume` and a resumed sweep need not run it again); nullopt otherwise.
+std::optional<nlohmann::json> finished_result(const std::filesystem::path& dir, const std::string& job_hash);
 
 }  // namespace brisance::run_files

@@ -8,7 +8,7 @@
 #include "engine/api/run_files.h"
 #include "engine/api/work_estimate.h"
 #include "engine/io/job_schema.h"
-#include "engine/scene/scene_builder.h"
+#include "engine/api/scene_source.h"
 
 namespace brisance {
 
@@ -22,7 +22,7 @@ double physical_memory_bytes() {
 }
 
 void check_memory(const json& job) {
-  const SceneEstimate e = estimate_scene(job["scene"]);
+  const SceneEstimate e = estimate_job_scene(job);
   const auto max_particles = job["limits"]["max_particles"].get<std::uint64_t>();
   if (e.particles > max_particles) {
     std::ostringstream m;

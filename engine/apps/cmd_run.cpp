@@ -6,8 +6,6 @@
 
 #include <cstdio>
 #include <filesystem>
-#include <iostream>
-#include <iterator>
 #include <optional>
 #include <string>
 #include <vector>
@@ -16,11 +14,11 @@
 #include "engine/api/run_job.h"
 #include "engine/api/rank_split.h"
 #include "engine/apps/cli_args.h"
+#include "engine/apps/job_input.h"
 #include "engine/apps/run_session.h"
 #include "engine/common/error.h"
 #include "engine/io/job_schema.h"
 #include "engine/io/json_file.h"
-#include "engine/io/overrides.h"
 #include "engine/io/result_file.h"
 #if BRISANCE_MPI
 #include "engine/parallel/comm.h"
@@ -118,14 +116,6 @@ RunOptions parse_options(int argc, char** argv) {
   return o;
 }
 
-json read_job(const std::string& path) {
-  if (path == "-") {
-    std::string text((std::istreambuf_iterator<char>(std::cin)), std::istreambuf_iterator<char>());
-    return parse_json_text(text, "<stdin>");
-  }
-  return read_json_file(path);
-}
-
 /// Refuses an output location that cannot be created, before the run rather than after it.
 /// Creates nothing.
 void check_out_dir(const fs::path& dir) {
@@ -140,21 +130,6 @@ void check_out_dir(const fs::path& dir) {
     throw InputError("--out", "cannot create " + dir.string() + ": " + probe.string() + " is not writable");
 }
 
-/// `run --resume` on a folder whose run already finished: the result it holds, if it is this
-/// job's and succeeded.
-std::optional<json> finished_result(const fs::path& dir, const std::string& hash) {
-  std::error_code ec;
-  if (!fs::is_regular_file(dir / run_files::kResult, ec)) return std::nullopt;
-  try {
-    json r = read_json_file(dir / run_files::kResult);
-    if (r.value("status", "") == "succeeded" && r.contains("provenance") &&
-        r["provenance"].value("job_hash", "") == hash)
-      return r;
-  } catch (const InputError&) {
-  }
-  return std::nullopt;
-}
-
 /// True when mpirun (Open MPI, or another PMI launcher) started this process.
 bool launched_by_mpirun() {
   for (const char* v : {"OMPI_COMM_WORLD_SIZE", "PMIX_RANK", "PMI_RANK", "PMI_SIZE"})
@@ -166,10 +141,7 @@ bool launched_by_mpirun() {
 /// writes; the calls into run_job are the same on every rank).
 int run_once(const RunOptions& options, RankSplit* split) {
   const bool root = !split || split->rank() == 0;
-  json job = read_job(options.job_path);
-  if (!job.is_object()) throw InputError("/", "a job must be a JSON object ({...})");
-  for (const auto& assignment : options.sets) apply_override(job, assignment);
-  const json validated = validate_job(job);
+  const json validated = load_job(options.job_path, options.sets);
 
   const fs::path out_dir = options.out_dir.empty()
                                ? fs::path("runs") / sanitize_name(validated["name"].get<std::string>())
@@ -206,7 +178,7 @@ int run_once(const RunOptions& options, RankSplit* split) {
                               "`brisance resume " + out_dir.string() +
                               "` (or `run --resume`), or pass --fresh to start over");
   if (options.resume && root)
-    if (const auto done = finished_result(out_dir, job_hash(validated))) {
+    if (const auto done = run_files::finished_result(out_dir, job_hash(validated))) {
       std::printf("already finished; nothing to run\n");
       std::fputs(summary_text(*done, out_dir / run_files::kResult).c_str(), stdout);
       return 0;

@@ -6,8 +6,12 @@
 #include <string_view>
 
 #include "engine/apps/cli_args.h"
+#include "engine/apps/cmd_pack.h"
+#include "engine/apps/cmd_plot.h"
 #include "engine/apps/cmd_resume.h"
 #include "engine/apps/cmd_run.h"
+#include "engine/apps/cmd_schema.h"
+#include "engine/apps/cmd_sweep.h"
 #include "engine/apps/cmd_verify.h"
 #include "engine/common/error.h"
 
@@ -28,10 +32,18 @@ constexpr const char* kUsage =
     "                       run one simulation; writes DIR/result.json, log.txt, history.csv\n"
     "  resume DIR [--threads N] [--quiet]\n"
     "                       continue a stopped run from DIR/checkpoint.bin\n"
+    "  sweep JOB.json --set key.path=v1,v2,... [--set ...] [--out DIR]\n"
+    "                       run a grid of jobs; one folder per point and DIR/summary.csv\n"
+    "  pack JOB.json --out FILE\n"
+    "                       build the scene once, for scene.packing_file\n"
+    "  plot DIR [--format svg|png|both]\n"
+    "                       plot a run: n(s) and MPF with the fit, energies, fracture vs time\n"
     "  fit FILE.csv --kind sieve|fragments [--fine LO:HI --inter LO:HI] [--x-min MM] [--json]\n"
     "                       fit a fragment size distribution\n"
     "  verify [--json] [--slow] [--only NAME]\n"
     "                       the physics verification table, pass/fail per case\n"
+    "  schema [job|result] [--markdown]\n"
+    "                       the JSON schemas; --markdown: the job reference\n"
     "  serve --db FILE [--host 127.0.0.1] [--port 8080] [--workers N]\n"
     "                       the job service (HTTP)\n"
     "\n"
@@ -59,6 +71,10 @@ int dispatch(int argc, char** argv) {
   // Sub-commands see argv[0] = their own name.
   if (command == "run") return cmd_run(argc - 1, argv + 1);
   if (command == "resume") return cmd_resume(argc - 1, argv + 1);
+  if (command == "sweep") return cmd_sweep(argc - 1, argv + 1);
+  if (command == "pack") return cmd_pack(argc - 1, argv + 1);
+  if (command == "plot") return cmd_plot(argc - 1, argv + 1);
+  if (command == "schema") return cmd_schema(argc - 1, argv + 1);
   if (command == "fit") return cmd_fit(argc - 1, argv + 1);
   if (command == "verify") return cmd_verify(argc - 1, argv + 1);
   if (command == "serve") return cmd_serve(argc - 1, argv + 1);

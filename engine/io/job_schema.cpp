@@ -474,14 +474,26 @@ std::string error_line(const valijson::ValidationResults::Error& e) {
 const nlohmann::json& job_schema() { return job_compiled().doc(); }
 const nlohmann::json& result_schema() { return result_compiled().doc(); }
 
-const nlohmann::json* job_subschema(const std::string& pointer) {
+namespace {
+std::vector<std::string> pointer_tokens(const std::string& pointer) {
   nlohmann::json::json_pointer p(pointer);  // throws nlohmann's parse_error on a malformed pointer
   std::vector<std::string> tokens;
   while (!p.empty()) {
     tokens.insert(tokens.begin(), p.back());
     p.pop_back();
   }
-  return subschema_at(job_schema(), tokens);
+  return tokens;
+}
+}  // namespace
+
+const nlohmann::json* job_subschema(const std::string& pointer) {
+  return subschema_at(job_schema(), pointer_tokens(pointer));
+}
+
+std::string job_field_allowed_text(const std::string& pointer) {
+  const std::vector<std::string> tokens = pointer_tokens(pointer);
+  const json* s = subschema_at(job_schema(), tokens);
+  return s ? allowed_text(*s, unit_of(tokens)) : std::string();
 }
 
 nlohmann::json validate_job(const nlohmann::json& job) {

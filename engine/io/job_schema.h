@@ -34,4 +34,8 @@ const nlohmann::json& result_schema();
 /// and "items"), or nullptr when the schema has no such field.
 const nlohmann::json* job_subschema(const std::string& pointer);
 
+/// What the field at `pointer` allows, in the words of the error messages ("a number > 0 and
+/// <= 1000 (mm)", "one of \"box\", \"cylinder\""); "" for no such field.
+std::string job_field_allowed_text(const std::string& pointer);
+
 }  // namespace brisance

@@ -29,13 +29,17 @@ std::size_t ParticleStore::add(Vec3 position, double radius_m, double density_kg
   const std::size_t k = size();
   resize(k + 1);
   set_position(k, position);
-  const double d = 2.0 * radius_m;
+  radius[k] = radius_m;
+  set_density(k, density_kg_m3);
+  return k;
+}
+
+void ParticleStore::set_density(std::size_t k, double density_kg_m3) {
+  const double d = 2.0 * radius[k];
   const double mass_kg = density_kg_m3 * std::numbers::pi * d * d * d / 6.0;
   const double inertia_kg_m2 = mass_kg * d * d / 10.0;  // solid sphere, 2/5 m r²
   inv_mass[k] = mass_kg > 0 ? 1.0 / mass_kg : 0.0;
   inv_inertia[k] = inertia_kg_m2 > 0 ? 1.0 / inertia_kg_m2 : 0.0;
-  radius[k] = radius_m;
-  return k;
 }
 
 void ParticleStore::permute(const std::vector<std::uint32_t>& order) {

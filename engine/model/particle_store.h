@@ -52,6 +52,8 @@ struct ParticleStore {
   void resize(std::size_t n);
   /// Appends a particle at rest with identity orientation.
   std::size_t add(Vec3 position, double radius_m, double density_kg_m3);
+  /// Sets the mass and moment of inertia of particle k, a solid sphere of its radius.
+  void set_density(std::size_t k, double density_kg_m3);
 
   Vec3 position(std::size_t i) const { return {px[i], py[i], pz[i]}; }
   Vec3 velocity(std::size_t i) const { return {vx[i], vy[i], vz[i]}; }

@@ -107,6 +107,33 @@ std::string mm(double m) {
   return s.str();
 }
 
+/// The steps every geometry takes once its spheres are placed: beams by the bond rule, Morton
+/// order, the crack cut, free-surface tags. Masses are left to finish_scene.
+/// Beams, Morton order, crack cut and surface tags of placed spheres. `times` has the packing
+/// stage already; `watch` runs since it ended.
+SceneGeometry bond_and_tag(const SceneSpec& spec, const SphereList& spheres, double d_min_m, double d_max_m,
+                           const StageMonitor& monitor, SceneSummary::StageTimes times, Stopwatch& watch) {
+  SceneGeometry g;
+  g.d_min_m = d_min_m;
+  g.d_max_m = d_max_m;
+  Model model;
+  model.particles.resize(0);
+  for (const Sphere& s : spheres) model.particles.add(s.centre, s.radius_m, 0.0);
+  add_bonds(model.particles, spec.bond_tolerance, model.beams, monitor);
+  times.beams_s = watch.lap();
+  monitor.poll("sort", 0.0);
+  morton_sort(model);
+  times.sort_s = watch.lap();
+  monitor.poll("finish", 0.0);
+  if (spec.crack) g.crack = cut_crack(model, *spec.crack);
+  g.free_surface_particles = tag_free_surface(model, spec.domain, d_max_m);
+  times.finish_s = watch.lap();
+  g.times = times;
+  g.particles = std::move(model.particles);
+  g.beams = std::move(model.beams);
+  return g;
+}
+
 }  // namespace
 
 nlohmann::json SceneSummary::to_json() const {
@@ -126,13 +153,13 @@ nlohmann::json SceneSummary::to_json() const {
                   {"upper_flank_particles", crack_upper_flank_particles},
                   {"lower_flank_particles", crack_lower_flank_particles},
                   {"area_m2", crack_area_m2}};
+  if (!packing_file.is_null()) j["packing_file"] = packing_file;
   return j;
 }
 
 SceneEstimate estimate_scene(const nlohmann::json& scene) { return estimate(parse_scene(scene)); }
 
-Model build_scene(const nlohmann::json& scene, const Material& material, std::uint64_t seed,
-                  SceneSummary* summary, const StageMonitor& monitor) {
+SceneGeometry build_geometry(const nlohmann::json& scene, std::uint64_t seed, const StageMonitor& monitor) {
   SceneSummary::StageTimes times;
   Stopwatch watch;
   const SceneSpec spec = parse_scene(scene);
@@ -163,55 +190,90 @@ Model build_scene(const nlohmann::json& scene, const Material& material, std::ui
                          spec.domain.name() + " (thinnest part " + mm(spec.domain.thinnest_m()) +
                          "); allowed a smaller diameter");
   }
+  return bond_and_tag(spec, spheres, spec.d_min_m(), spec.d_max_m(), monitor, times, watch);
+}
 
+SceneGeometry geometry_from_spheres(const nlohmann::json& scene, const ImportedSpheres& imported,
+                                    const StageMonitor& monitor) {
+  Stopwatch watch;
+  const SceneSpec spec = parse_scene(scene);
+  const std::string& file = imported.file;
+  if (spec.domain.kind == ShapeKind::disk)
+    throw InputError("/scene/packing_file",
+                     "a disk is one layer of particles the scene builder lays itself; a packing of " +
+                         imported.format + " spheres cannot be read into it (a brisance packing file made by "
+                         "`brisance pack` can)");
+  if (imported.spheres.empty()) throw InputError("/scene/packing_file", file + ": holds no spheres");
+  if (imported.spheres.size() > std::numeric_limits<std::uint32_t>::max() / 2)
+    throw InputError("/scene/packing_file", file + ": " + std::to_string(imported.spheres.size()) +
+                                                " spheres; allowed at most 2147483647");
+  double d_min = std::numeric_limits<double>::infinity(), d_max = 0;
+  for (std::size_t k = 0; k < imported.spheres.size(); ++k) {
+    const Sphere& s = imported.spheres[k];
+    if (!(spec.domain.depth(s.centre) > 0)) {
+      std::ostringstream m;
+      m << file << " line " << imported.lines[k] << ": the sphere centred at (" << s.centre.x * 1e3 << ", "
+        << s.centre.y * 1e3 << ", " << s.centre.z * 1e3 << ") mm lies outside the scene's " << spec.domain.name()
+        << " (a box spans [0, size_mm] on each axis; a cylinder has its axis on z through x = y = 0 "
+           "and spans z in [0, length_mm]); move the packing with scene.packing_offset_mm or "
+           "describe the shape it fills";
+      throw InputError("/scene/packing_file", m.str());
+    }
+    d_min = std::min(d_min, 2 * s.radius_m);
+    d_max = std::max(d_max, 2 * s.radius_m);
+  }
+  return bond_and_tag(spec, imported.spheres, d_min, d_max, monitor, SceneSummary::StageTimes{}, watch);
+}
+
+Model finish_scene(SceneGeometry geometry, const nlohmann::json& scene, const Material& material,
+                   std::uint64_t seed, SceneSummary* summary) {
+  Stopwatch watch;
+  const SceneSpec spec = parse_scene(scene);
   Model model;
   model.material = material;
-  model.particles.resize(0);
-  for (const Sphere& s : spheres) model.particles.add(s.centre, s.radius_m, material.density_kg_m3);
-  spheres = {};
-  add_bonds(model.particles, spec.bond_tolerance, model.beams, monitor);
-  times.beams_s = watch.lap();
-  monitor.poll("sort", 0.0);
-  morton_sort(model);
-  times.sort_s = watch.lap();
-  monitor.poll("finish", 0.0);
-  // Cut before the weak beams are drawn, so weak_fraction is a fraction of the beams that stay.
-  CrackCutSummary cut;
-  if (spec.crack) cut = cut_crack(model, *spec.crack);
+  model.particles = std::move(geometry.particles);
+  model.beams = std::move(geometry.beams);
+  for (std::size_t k = 0; k < model.particles.size(); ++k)
+    model.particles.set_density(k, material.density_kg_m3);
+  // Drawn after the crack cut, so weak_fraction is a fraction of the beams that stay.
   const std::size_t weak =
       choose_weak_beams(model.beams, material.weak_fraction, material.weak_stiffness_factor, seed);
-  const std::size_t tagged = tag_free_surface(model, spec.domain, spec.d_max_m());
 
   model.section.E_Pa = material.E_Pa;
   model.section.G_Pa = material.G_Pa();
-  model.section.width_m = spec.beam_width_factor * spec.d_min_m();
+  model.section.width_m = spec.beam_width_factor * geometry.d_min_m;
 
   if (summary) {
     const PackingFraction pf =
-        measure_packing_fraction(model.particles, spec.domain, spec.d_max_m(), seed);
+        measure_packing_fraction(model.particles, spec.domain, geometry.d_max_m, seed);
     SceneSummary& s = *summary;
-    times.finish_s = watch.lap();
-    s.times = times;
+    s.times = geometry.times;
+    s.times.finish_s += watch.lap();
     s.particles = model.particles.size();
     s.beams = model.beams.size();
     s.weak_beams = weak;
-    s.free_surface_particles = tagged;
+    s.free_surface_particles = geometry.free_surface_particles;
     s.packing_fraction = pf.interior;
     s.packing_fraction_global = pf.global;
     s.beams_per_particle = 2.0 * static_cast<double>(s.beams) / static_cast<double>(s.particles);
-    s.d_min_m = spec.d_min_m();
-    s.d_max_m = spec.d_max_m();
+    s.d_min_m = geometry.d_min_m;
+    s.d_max_m = geometry.d_max_m;
     s.volume_m3 = spec.domain.volume_m3();
     s.packing = spec.packing_name();
     if (spec.crack) {
       s.has_crack = true;
-      s.crack_beams_removed = cut.beams_removed;
-      s.crack_upper_flank_particles = cut.upper_flank;
-      s.crack_lower_flank_particles = cut.lower_flank;
+      s.crack_beams_removed = geometry.crack.beams_removed;
+      s.crack_upper_flank_particles = geometry.crack.upper_flank;
+      s.crack_lower_flank_particles = geometry.crack.lower_flank;
       s.crack_area_m2 = spec.crack->area_m2();
     }
   }
   return model;
+}
+
+Model build_scene(const nlohmann::json& scene, const Material& material, std::uint64_t seed,
+                  SceneSummary* summary, const StageMonitor& monitor) {
+  return finish_scene(build_geometry(scene, seed, monitor), scene, material, seed, summary);
 }
 
 }  // namespace brisance

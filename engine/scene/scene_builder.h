@@ -9,6 +9,8 @@
 
 #include "engine/common/stage_monitor.h"
 #include "engine/model/model.h"
+#include "engine/scene/crack_cut.h"
+#include "engine/scene/packing_import.h"
 
 namespace brisance {
 
@@ -34,8 +36,40 @@ struct SceneSummary {
     double packing_s = 0, beams_s = 0, sort_s = 0, finish_s = 0;
     double total_s() const { return packing_s + beams_s + sort_s + finish_s; }
   } times;
+  /// Scenes read from scene.packing_file: where from ({"path", "format", "length_unit", ...});
+  /// null when the scene was built in place (to_json writes "packing_file" only when set).
+  nlohmann::json packing_file;
   nlohmann::json to_json() const;
 };
+
+/// A scene's geometry before a material gives it masses, weak beams and a beam section: what a
+/// packing file stores (engine/io/packing_file.h). Particles at rest with the identity
+/// orientation and no mass yet; every beam intact with stiffness factor 1.
+struct SceneGeometry {
+  ParticleStore particles;  ///< positions, radii, tags (free_surface), regions (crack flanks)
+  BeamStore beams;
+  double d_min_m = 0, d_max_m = 0;  ///< the diameters the beam width and the contact skin use
+  std::size_t free_surface_particles = 0;  ///< how many the free-surface rule tagged
+  CrackCutSummary crack;                   ///< crack cube: what the cut removed
+  SceneSummary::StageTimes times;          ///< packing, beams, sort and the cut and tags (finish)
+};
+
+/// The geometry of `scene` (validated, lengths in mm): the packing the scene asks for, its beams
+/// (bond rule), Morton order, crack cut and free-surface tags. Deterministic for a seed (random
+/// packings use it; fcc and disk lattices do not). Throws InputError like build_scene.
+SceneGeometry build_geometry(const nlohmann::json& scene, std::uint64_t seed, const StageMonitor& monitor = {});
+
+/// The geometry of spheres read from another program's file, inside the shape `scene` describes:
+/// beams by scene.bond_tolerance, then as build_geometry. d_min and d_max are the smallest and
+/// largest diameters present. Throws InputError("/scene/packing_file", ...) naming the file and
+/// line of a sphere whose centre lies outside the shape, and for a disk scene.
+SceneGeometry geometry_from_spheres(const nlohmann::json& scene, const ImportedSpheres& spheres,
+                                    const StageMonitor& monitor = {});
+
+/// Gives a geometry its material: masses from the density, weak beams drawn with `seed`, the
+/// beam section (w = beam_width_factor × d_min). build_scene = finish_scene(build_geometry).
+Model finish_scene(SceneGeometry geometry, const nlohmann::json& scene, const Material& material,
+                   std::uint64_t seed, SceneSummary* summary = nullptr);
 
 /// `scene` is the validated job "scene" object (all defaults present, lengths in mm); it is
 /// converted to SI here. Sets model.section (w = beam_width_factor × d_min, E, G = E/(2(1+ν)))

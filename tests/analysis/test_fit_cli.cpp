@@ -1,8 +1,10 @@
 // `brisance fit` through the library entry (engine/apps/cmd_fit.cpp only forwards to it).
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -152,6 +154,31 @@ TEST(FitCli, FragmentsKindAndPlot) {
   EXPECT_NE(bad.err.find("row 3"), std::string::npos) << bad.err;
   std::remove(path.c_str());
   std::remove(svg.c_str());
+}
+
+// The plot path is a file name and nothing else: no shell sees it, so quotes, blanks and
+// "$(...)" neither break the conversion nor run anything.
+TEST(FitCli, PlotPathWithQuoteSpaceAndCommandSubstitution) {
+  namespace fs = std::filesystem;
+  std::string templ = (fs::temp_directory_path() / "brisance-plot-XXXXXX").string();
+  const fs::path dir = ::mkdtemp(templ.data());
+  // A shell would run these in the working directory (a file name cannot hold a '/').
+  const std::string marker = "brisance-pwned-" + dir.filename().string();
+  for (const char* ext : {".png", ".svg"}) {
+    const fs::path plot = dir / (std::string("it's a $(touch ") + marker + ") `touch " + marker + "` plot" + ext);
+    const auto r = run({kE1, "--kind", "sieve", "--plot", plot.string()});
+    ASSERT_EQ(r.code, 0) << r.err;
+    ASSERT_TRUE(fs::exists(plot)) << plot;
+    const std::string head = testing::read_file(plot.string()).substr(0, 8);
+    if (std::string(ext) == ".png") EXPECT_EQ(head.substr(1, 3), "PNG");
+    else EXPECT_EQ(head.substr(0, 5), "<?xml");
+    EXPECT_FALSE(fs::exists(fs::current_path() / marker)) << "a shell ran the file name";
+    EXPECT_FALSE(fs::exists(plot.string() + ".svg")) << "the intermediate SVG stays behind";
+  }
+  const auto bad = run({kE1, "--kind", "sieve", "--plot", (dir / "plot.gif").string()});
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.err.find("ends in .svg or .png"), std::string::npos) << bad.err;
+  fs::remove_all(dir);
 }
 
 }  // namespace

@@ -200,7 +200,7 @@ TEST_F(Cli, QuickstartTinyRunWritesResult) {
   EXPECT_NE(o.out.find("particles  " + std::to_string(r["scene"]["particles"].get<long>())), std::string::npos) << o.out;
   std::set<std::string> files;
   for (const auto& e : fs::directory_iterator(dir_ / "out")) files.insert(e.path().filename().string());
-  EXPECT_EQ(files, (std::set<std::string>{"result.json", "log.txt", "history.csv", "progress.json"}))
+  EXPECT_EQ(files, (std::set<std::string>{"result.json", "log.txt", "history.csv", "progress.json", "fragments.csv"}))
       << "a temporary or a checkpoint left behind";
   // The log says what ran, where, with which build, and how it ended.
   const std::string log = read_text(dir_ / "out" / "log.txt");
