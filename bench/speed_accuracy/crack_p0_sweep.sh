@@ -7,7 +7,7 @@
 # BRISANCE (the CLI, default BUILD_DIR/engine/brisance), OUT (the CSV, default
 # crack_p0_sweep.csv here), APPEND=1 to add rows to an existing CSV. A p0 whose run fails
 # (e.g. the energy-balance guard) is reported on stderr and left out of the CSV. Paper IV's full sweep (3 mm, 0.1 mm, 5 packings) is 30 runs
-# of ~30k particles; see /work/notes/crack.md or the README for the measured cost.
+# of ~30k particles; bench/README.md gives the measured cost.
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 source "$here/sweep_common.sh"
