@@ -379,7 +379,6 @@ void apply_linear_stiffness(const Model& m, const Adjacency& adj, const std::vec
                             std::vector<double>& y) {
   const BeamStore& b = m.beams;
   const std::size_t np = m.particles.size();
-  y.resize(6 * np);
   auto loads = [&](std::uint32_t k, Vec3& fi, Vec3& ti, Vec3& tj) {
     const double L0 = b.rest_length[k];
     linear_beam({b.ax[k], b.ay[k], b.az[k]}, L0,
@@ -387,33 +386,7 @@ void apply_linear_stiffness(const Model& m, const Adjacency& adj, const std::vec
                 &x[6 * b.j[k]], fi, ti, tj);
   };
   // y = K x is minus the restoring load.
-  auto sub = [](double* yq, const Vec3& f, const Vec3& t) {
-    yq[0] -= f.x; yq[1] -= f.y; yq[2] -= f.z;
-    yq[3] -= t.x; yq[4] -= t.y; yq[5] -= t.z;
-  };
-  auto own = [&](std::size_t p0, std::size_t p1) {
-    std::fill(y.begin() + 6 * p0, y.begin() + 6 * p1, 0.0);
-    for (std::size_t q = p0; q < p1; ++q)
-      for (std::uint32_t a = adj.first[q]; a < adj.first[q + 1]; ++a) {
-        const std::uint32_t k = adj.owned_beam(a), j = b.j[k];
-        if (!b.intact[k]) continue;
-        Vec3 fi, ti, tj;
-        loads(k, fi, ti, tj);
-        sub(&y[6 * q], fi, ti);
-        if (j >= p0 && j < p1) sub(&y[6 * j], -fi, tj);
-      }
-    return 0.0;
-  };
-  auto incoming = [&](std::size_t, std::size_t, std::uint32_t x0, std::uint32_t x1) {
-    for (std::uint32_t a = x0; a < x1; ++a) {
-      const std::uint32_t k = adj.incoming[a];
-      if (!b.intact[k]) continue;
-      Vec3 fi, ti, tj;
-      loads(k, fi, ti, tj);
-      sub(&y[6 * b.j[k]], -fi, tj);
-    }
-  };
-  owner_pass<double>(adj, 0, np, own, incoming);
+  assemble_minus_beam_loads(b, adj, np, y, loads);
 }
 
 }  // namespace brisance
