@@ -1,7 +1,7 @@
 // The crack cube as a job (Paper IV Fig. 4a): the crack_pressure load's forces on the faces the
 // cut marked, a small cube that fractures from its crack tip through run_job, the shipped
-// example and its --set fields, the refusals of bad crack fields, and (Slow) a reduced Paper IV
-// Table IV sweep.
+// example and its --set fields and the refusals of bad crack fields (Paper IV Table IV itself is
+// asserted by ThesisTargetsSlow.CrackCubeTableIV).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -242,46 +242,6 @@ TEST(CrackCubeJob, CrackPressureOnAPlainBoxIsRefused) {
   } catch (const InputError& e) {
     EXPECT_EQ(e.pointer(), "/load/kind") << e.what();
     EXPECT_NE(std::string(e.what()).find("crack_cube"), std::string::npos) << e.what();
-  }
-}
-
-}  // namespace
-}  // namespace brisance
-
-namespace brisance {
-namespace {
-
-// Paper IV Table IV, reduced to three of its nine confinements: the example's 3 mm cube of
-// 0.1 mm particles with the paper's five packings per confinement (the README's crack-cube
-// table, same seeds). The targets are the issue's: fines exponent within ±0.1 of 5/3 at
-// p0 >= −0.05 and >= 2.1 at p0 = −0.2. bench/speed_accuracy/crack_p0_sweep.sh runs all nine.
-TEST(CrackCubeJob, PaperIVTableIVReducedSlow) {
-  struct Row {
-    double p0, alpha, fine_slope;
-  };
-  std::vector<Row> rows;
-  for (const double p0 : {-0.2, 0.0, 0.15}) {
-    json job = example();
-    job["load"]["p0"] = p0;
-    job["replicas"] = 5;
-    const json r = run_job(job, {});
-    ASSERT_EQ(r["status"], "succeeded") << p0;
-    const json& fit = r["fit"];
-    const json& fine = r["regions"]["fine"];
-    const double alpha = fit.value("alpha", json()).is_number() ? fit["alpha"].get<double>() : NAN;
-    const double slope = fine.value("slope", json()).is_number() ? fine["slope"].get<double>() : NAN;
-    rows.push_back({p0, alpha, slope});
-    std::printf("[Table IV reduced] p0 %+.2f: alpha %.3f, fine slope %.3f, largest %.3f, %llu "
-                "fragments\n",
-                p0, alpha, slope, r["fragments"]["largest_mass_fraction"].get<double>(),
-                static_cast<unsigned long long>(r["fragments"]["count"].get<std::uint64_t>()));
-  }
-  for (const Row& row : rows) {
-    if (row.p0 >= -0.05) {
-      EXPECT_NEAR(row.alpha, 5.0 / 3.0, 0.1) << "p0 = " << row.p0;
-    } else {
-      EXPECT_GE(row.alpha, 2.1) << "p0 = " << row.p0;
-    }
   }
 }
 

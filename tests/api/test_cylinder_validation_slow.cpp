@@ -2,9 +2,9 @@
 //   - blasted lab cylinder at 35 / 85 / 166 MPa: largest-fragment mass fraction >= 0.8 / about
 //     0.5 / <= 0.3 (Paper III Table 2: boulders 94 / 54 / 7 %);
 //   - layered cylinder: more single-particle mass in the outer band than in the inner band
-//     (Paper III Fig. 15, thesis Fig. 3.8a);
-//   - inflation: branching-merging exponent 5/3 ± 0.15; grinding: crushing exponent >= 2.4
-//     (Paper II Fig. 4: 5/3 and 2.9).
+//     (Paper III Fig. 15, thesis Fig. 3.8a).
+// Inflation and grinding (Paper II Fig. 4) are asserted with the thesis's own estimators in
+// test_thesis_targets_slow.cpp.
 // Minutes each on two cores, hence "Slow". A missed target fails with the measured value and the
 // target in the message; the measured numbers are printed for the README's table.
 #include <gtest/gtest.h>
@@ -89,29 +89,6 @@ TEST(CylinderValidationSlow, LayeredCylinderHasMoreFinesOutside) {
   EXPECT_GT(outer + middle, inner)
       << "single-particle mass: outer two bands " << outer + middle << " kg, inner band " << inner
       << " kg; target: the core holds less than the other two together (thesis Fig. 3.8a)";
-}
-
-TEST(CylinderValidationSlow, InflationGivesTheBranchingMergingExponent) {
-  const json r = run_job(example("inflation.json"), {});
-  print_summary("inflation", r);
-  ASSERT_TRUE(r["fit"].contains("alpha") && r["fit"]["alpha"].is_number())
-      << "no branching-merging exponent in the fit: " << r["fit"].dump();
-  const double alpha = r["fit"]["alpha"].get<double>();
-  EXPECT_NEAR(alpha, 5.0 / 3.0, 0.15)
-      << "inflation: fitted alpha " << alpha << ", target 5/3 ± 0.15 (Paper II Fig. 4a)";
-}
-
-TEST(CylinderValidationSlow, GrindingGivesACrushingExponent) {
-  const json r = run_job(example("grinding.json"), {});
-  print_summary("grinding", r);
-  // The crushing exponent: beta of Eq. 3.1 when selected, else the fine-region slope.
-  double beta = 0;
-  if (r["fit"].contains("beta") && r["fit"]["beta"].is_number())
-    beta = r["fit"]["beta"].get<double>();
-  else
-    beta = -r["regions"]["fine"]["slope"].get<double>();
-  EXPECT_GE(beta, 2.4) << "grinding: crushing exponent " << beta
-                       << ", target >= 2.4 (Paper II Fig. 4c: 2.9)";
 }
 
 }  // namespace

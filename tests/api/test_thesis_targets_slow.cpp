@@ -11,14 +11,25 @@
 //     whole (largest fragment above half the mass) up to p0 = +0.05.
 //   - Paper II Fig. 4: inflation's fines exponent 5/3 ± 0.15 at 120 and at 150 µs; grinding's
 //     crushing slope β in 2.4–3.4 with no whole-body spin.
+//   - Paper III Table 1: the lattice's P-wave speed (the default material and beam width on a
+//     random packing) within 10 % of the mortar's 3069 m/s.
 // Minutes to tens of minutes each on two cores, hence "Slow".
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <string>
+#include <vector>
 
 #include "engine/api/run_job.h"
+#include "engine/io/job_schema.h"
+#include "engine/verify/packed_bar_wave.h"
 #include "tests/api/small_jobs.h"
 
 namespace brisance {
@@ -72,27 +83,63 @@ TEST(ThesisTargetsSlow, CylinderTable2At85MPa) { expect_table2({85, 26.5, 19.6, 
 TEST(ThesisTargetsSlow, CylinderTable2At166MPa) { expect_table2({166, 37.5, 55.3, 7.1}); }
 
 struct CubeLevel {
-  double alpha, largest;
+  double alpha;
+  double smallest_largest;  // over the packings: each one's largest fragment / its mass
 };
+
+// Each packing's largest fragment over its own mass, from the run's fragments.csv (columns
+// replica, fragment, size_particles, mass_kg, ...): the result's largest_mass_fraction is over
+// the five packings' summed mass, where a whole cube is only ~1/5.
+std::vector<double> largest_per_replica(const std::filesystem::path& csv, int replicas) {
+  std::vector<double> largest(replicas, 0), total(replicas, 0);
+  std::ifstream in(csv);
+  std::string line;
+  std::getline(in, line);  // header
+  while (std::getline(in, line)) {
+    std::istringstream row(line);
+    std::string replica, fragment, size, mass;
+    std::getline(row, replica, ',');
+    std::getline(row, fragment, ',');
+    std::getline(row, size, ',');
+    std::getline(row, mass, ',');
+    const int k = std::stoi(replica);
+    const double m = std::stod(mass);
+    if (k < 0 || k >= replicas) continue;
+    largest[k] = std::max(largest[k], m);
+    total[k] += m;
+  }
+  for (int k = 0; k < replicas; ++k) largest[k] = total[k] > 0 ? largest[k] / total[k] : NAN;
+  return largest;
+}
 
 CubeLevel crack_cube_at(double p0) {
   json job = example("crack_cube");
   job["load"]["p0"] = p0;
   job["replicas"] = 5;
-  const json r = run_job(job, {});
+  std::string templ = (std::filesystem::temp_directory_path() / "brisance-cube-XXXXXX").string();
+  const std::filesystem::path dir = ::mkdtemp(templ.data());
+  RunControl control;
+  control.output_dir = dir.string();
+  control.snapshots = false;
+  const json r = run_job(job, control);
   EXPECT_EQ(r["status"], "succeeded") << p0;
   const json& f = r["estimators"]["fines_regression"];
-  const CubeLevel c{number_or_nan(f, "alpha"), r["fragments"]["largest_mass_fraction"].get<double>()};
+  const std::vector<double> largest = largest_per_replica(dir / "fragments.csv", 5);
+  std::filesystem::remove_all(dir);
+  const CubeLevel c{number_or_nan(f, "alpha"), *std::min_element(largest.begin(), largest.end())};
   std::printf("[Table IV] p0 %+.2f: fines alpha %.3f ± %.3f, s_f %.3g, weighted alpha %.3f, "
-              "largest %.3f\n",
+              "largest fragment per packing",
               p0, c.alpha, number_or_nan(f, "alpha_err"), number_or_nan(f, "s_f"),
-              number_or_nan(f["weighted"], "alpha"), c.largest);
+              number_or_nan(f["weighted"], "alpha"));
+  for (const double l : largest) std::printf(" %.3f", l);
+  std::printf("\n");
   return c;
 }
 
 TEST(ThesisTargetsSlow, CrackCubeTableIV) {
   // Paper IV Table IV: α = 2.357 ± 0.082 / 1.694 ± 0.263 / 1.881 ± 0.250 / 1.524 ± 0.175 at
-  // p0 = −0.2 / 0 / +0.05 / +0.15; the three highest levels split the cube.
+  // p0 = −0.2 / 0 / +0.05 / +0.15; the three highest levels split the cube. Four levels × five
+  // packings of ~27k particles: 20 runs of ~2 min each on one core of the shared machine.
   const CubeLevel m20 = crack_cube_at(-0.2), zero = crack_cube_at(0.0),
                   p05 = crack_cube_at(0.05), p15 = crack_cube_at(0.15);
   EXPECT_NEAR(zero.alpha, 1.694, 0.263) << "p0 = 0: fines alpha " << zero.alpha
@@ -102,10 +149,10 @@ TEST(ThesisTargetsSlow, CrackCubeTableIV) {
   EXPECT_GE(m20.alpha, 2.1) << "p0 = −0.2: fines alpha " << m20.alpha << ", target >= 2.1";
   EXPECT_GT(m20.alpha, zero.alpha) << "fines alpha at p0 = −0.2 (" << m20.alpha
                                    << ") not steeper than at 0 (" << zero.alpha << ")";
-  for (const auto& [p0, c] : {std::pair{0.0, zero}, std::pair{0.05, p05}})
-    EXPECT_GT(c.largest, 0.5) << "p0 = " << p0 << ": largest fragment " << c.largest
-                              << ", the cube should stay whole (Paper IV: split only at "
-                                 "+0.07 and above)";
+  for (const auto& [p0, c] : {std::pair{-0.2, m20}, std::pair{0.0, zero}, std::pair{0.05, p05}})
+    EXPECT_GT(c.smallest_largest, 0.5)
+        << "p0 = " << p0 << ": a packing's largest fragment holds " << c.smallest_largest
+        << " of its cube; every cube should stay whole (Paper IV: split only at +0.07 and above)";
 }
 
 double inflation_alpha_at(double t_end_us) {
@@ -141,6 +188,23 @@ TEST(ThesisTargetsSlow, GrindingCrushingSlopeWithoutSpin) {
   EXPECT_GE(beta, 2.4) << "grinding: crushing slope " << beta << ", target 2.4–3.4 (Paper II 2.9)";
   EXPECT_LE(beta, 3.4) << "grinding: crushing slope " << beta << ", target 2.4–3.4 (Paper II 2.9)";
   EXPECT_LT(spin, 0.1) << "grinding: the whole body turns (spin ratio " << spin << ")";
+}
+
+TEST(ThesisTargetsSlow, LatticePWaveSpeedWithin10PercentOfMortar) {
+  // The calibration's own bar (bench/drivers/scene_wave_speed: 3 × 3 × 9 mm of 0.1 mm random
+  // particles, ~83k, about a minute on two cores) with the shipped crack cube's material and
+  // beam width (the default chosen on the crack cube, docs/calibration.md).
+  const json cube = validate_job(example("crack_cube"));
+  const double w = cube["scene"]["beam_width_factor"].get<double>();
+  const verify::PackedBarWave bar = verify::measure_packed_bar_wave("random", w, 3, 9, 0.1, cube["material"]);
+  const double mortar_m_s = 3069;  // Paper III Table 1 (± 62 m/s)
+  std::printf("[P-wave] measured %.0f m/s (affine %.0f), beam width %.2f d, %zu particles; "
+              "mortar %.0f m/s (%+.1f %%)\n",
+              bar.c_measured_m_s, bar.c_affine_m_s, w, bar.particles, mortar_m_s,
+              100 * (bar.c_measured_m_s / mortar_m_s - 1));
+  EXPECT_NEAR(bar.c_measured_m_s, mortar_m_s, 0.1 * mortar_m_s)
+      << "lattice P-wave speed " << bar.c_measured_m_s << " m/s, the mortar's " << mortar_m_s
+      << " m/s ± 10 % (Paper III Table 1)";
 }
 
 }  // namespace
