@@ -4,7 +4,7 @@ appends the thesis's estimators of its result to a CSV.
 
 usage: predict.py CSV ID "what" JOB.json [--set path=value ...]
 
-The run is `brisance run JOB --set ...` (niced, 2 threads). The row holds every estimator the
+The run is `brisance run JOB --set ...` (niced, THREADS threads, default 2). The row holds every estimator the
 targets use: estimators.mpf_eq3 (Paper III Table 2), estimators.fines_regression (Paper IV
 Table IV, unweighted and 1/sqrt(ln s)), estimators.crushing_slope (Paper II Fig. 4c), the
 grinding spin ratio, the largest fragment, the run's size and wall time, the load average at the

@@ -22,11 +22,12 @@ def get(d, path, default=""):
 
 
 def run(job, sets, prefix):
-    """Runs `brisance run JOB --set ...` niced on 2 threads; returns (result, out_dir, wall_s,
-    load average at the start). A run without a result gives {"status": "no result (exit N)"};
-    an interrupted one (SIGINT/SIGTERM) its partial result."""
+    """Runs `brisance run JOB --set ...` niced on THREADS threads (environment, default 2);
+    returns (result, out_dir, wall_s, load average at the start). A run without a result gives
+    {"status": "no result (exit N)"}; an interrupted one (SIGINT/SIGTERM) its partial result."""
     out = tempfile.mkdtemp(prefix=prefix)
-    cmd = ["nice", "-n", "10", BRISANCE, "run", job, "--out", out, "--threads", "2", "--quiet"]
+    cmd = ["nice", "-n", "10", BRISANCE, "run", job, "--out", out, "--threads",
+           os.environ.get("THREADS", "2"), "--no-snapshots", "--quiet"]
     cmd += sets
     load = os.getloadavg()[0]
     t0 = time.time()

@@ -6,6 +6,7 @@
 # particles; the fractions are mass fractions, and Paper I found the fragmentation independent of
 # H/D), to 200 µs (the thesis: 400 µs). Each trial appends one row to trials.csv (trial.py).
 #   bench/calibration/screen.sh P_MPa TRIAL...     e.g. screen.sh 85 s1 s2
+# THREADS (default 2) and KEEP_RESULTS (a folder for each result.json) pass to trial.py.
 set -e
 cd "$(dirname "$0")/../.."
 T=bench/calibration/trial.py
@@ -22,6 +23,9 @@ for arg in "$@"; do
     s3) run s3 "post_scope bonded_only" --set load.post_scope=bonded_only ;;
     s4) run s4 "bond damping 1/us" --set material.bond_damping_per_us=1 ;;
     s5) run s5 "bending weight 0.2 (4x)" --set material.bending_factor=0.2 ;;
+    s5f) run s5f "bending weight 0.2 (4x), run to the end" --set material.bending_factor=0.2 ;;
+    s6) run s6 "cube mass rho d^3 (density x 6/pi, HiDEM's code)" \
+          --set material.density_kg_m3=4583.662 ;;
     *) echo "unknown trial $arg" >&2; exit 2 ;;
   esac
 done

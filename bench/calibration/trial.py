@@ -3,7 +3,7 @@
 
 usage: trial.py CSV TRIAL_ID "what is tried" JOB.json [--set path=value ...]
 
-The trial is `brisance run JOB --set ...` (niced, 2 threads); the row holds the settings that
+The trial is `brisance run JOB --set ...` (niced, THREADS threads, default 2); the row holds the settings that
 the calibration varies, the Paper III Table 2 estimator (estimators.mpf_eq3), the largest
 fragment, the run's size and wall time, the load average at the start, and the exact command.
 A failed run is recorded too (status column), with what its partial result holds.
