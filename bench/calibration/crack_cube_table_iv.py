@@ -6,6 +6,9 @@ fragments`, which gives the same estimators as a job with "replicas": 5.
 
 usage: crack_cube_table_iv.py RUNS_DIR [CSV]     (CSV default: crack_cube_table_iv.csv here)
 
+Each level's summed n(s) and its fines regression also go to n_s.csv / estimator_lines.csv
+here (ids cube_p0_<p0>, see extract_ns.py) for the charts.
+
 One row per level with every packing finished: estimators.fines_regression (unweighted as
 Table IV prints it, and weighted 1/sqrt(ln s), Paper IV Sec. IV.B), the AICc-selected law's
 alpha beside it, each packing's largest fragment over its own mass (whole cube: above 0.5),
@@ -20,6 +23,8 @@ import re
 import subprocess
 import sys
 import tempfile
+
+from extract_ns import replace_rows
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
@@ -45,6 +50,26 @@ FIELDS = ["p0", "packings", "particles_per_cube", "fines_alpha", "fines_alpha_er
 
 def r4(v):
     return round(v, 4) if isinstance(v, float) else v
+
+
+def keep_ns(ident, a, hashes):
+    """The summed n(s) and the fines regression's line, for figures.py."""
+    ns = [{"id": ident, "s": "%.6g" % s, "n": "%.6g" % n, "state_hash": hashes}
+          for s, n in a["fragments"]["n_s"]]
+    lines = []
+    for name, est in (("fines_regression", a["estimators"]["fines_regression"]),
+                      ("fines_regression_weighted",
+                       a["estimators"]["fines_regression"].get("weighted", {}))):
+        if est.get("status") == "ok":
+            lo, hi = est["s_range"]
+            lines.append({"id": ident, "estimator": name, "lnC": "%.6g" % est["lnC1"],
+                          "exponent": "%.6g" % est["alpha"],
+                          "s_f": "%.6g" % est["s_f"] if est.get("cutoff") else "",
+                          "s_lo": "%.6g" % lo, "s_hi": "%.6g" % hi, "state_hash": hashes})
+    replace_rows(os.path.join(HERE, "n_s.csv"), ["id", "s", "n", "state_hash"], ident, ns)
+    replace_rows(os.path.join(HERE, "estimator_lines.csv"),
+                 ["id", "estimator", "lnC", "exponent", "s_f", "s_lo", "s_hi", "state_hash"],
+                 ident, lines)
 
 
 def level_row(p0, dirs):
@@ -78,6 +103,7 @@ def level_row(p0, dirs):
         os.unlink(path)
     fr = a["estimators"]["fines_regression"]
     w = fr.get("weighted", {})
+    keep_ns("cube_p0_%g" % p0, a, " ".join(hashes))
     counts = {}
     for s, _ in sizes_volumes:
         counts[s] = counts.get(s, 0) + 1

@@ -6,12 +6,14 @@ usage: figures.py [OUT_DIR]      (default: docs/figures of the repository)
 
   cylinder_table2.svg      Paper III Table 2: Eq. 3 crushing / branching-merging / boulder mass
                            fractions against P_peak (trials.csv: k_b 0.2, the chosen setting,
-                           and k_b 0.05, Paper III's settings as stated), the +-12-point band.
+                           trial s5f where run to the end, else s5; and k_b 0.05, Paper III's
+                           settings as stated, s1), the +-12-point band.
   crack_cube_table_iv.svg  Paper IV Table IV: the fines' alpha (unweighted and 1/sqrt(ln s)
                            weighted) and s_f against p0 (crack_cube_table_iv.csv) with the
                            paper's values and standard errors; on the log s_f axis an error bar
                            that would reach zero or below is cut at the axis and marked, and
-                           s_f without a cut-off (the paper's 2.62E30) is drawn at the top.
+                           s_f without a cut-off (the paper's 2.62E30) is drawn at the top;
+                           n(s) at p0 = -0.2 / 0 / +0.15 (n_s.csv) against Table IV's lines.
   inflation_ns.svg         Paper II Fig. 4(a): n(s) at 120 and 150 us (n_s.csv) with the fines
                            regression (estimator_lines.csv) and the thesis's slope -5/3.
   grinding_ns.svg          Paper II Fig. 4(c): n(s) with the crushing slope and the thesis's 2.9.
@@ -60,9 +62,12 @@ def save(fig, out, name):
 def cylinder(out):
     table2 = {35: (4.5, 1.5, 94.0), 85: (26.5, 19.6, 53.9), 166: (37.5, 55.3, 7.1)}
     trials = {r["trial"]: r for r in rows("trials.csv")}
-    series = [("s5", "ours, k_b 0.2 (chosen at 85 MPa)", "C0", "o"),
-              ("s1", "ours, Paper III settings as stated (k_b 0.05)", "C1", "s")]
-    if not any("%s-85" % s in trials for s, *_ in series):
+    # A trial run to the end (s5f) replaces the one stopped early (s5) where both exist.
+    series = [(("s5f", "s5"), "ours, k_b 0.2 (chosen at 85 MPa)", "C0", "o"),
+              (("s1",), "ours, Paper III settings as stated (k_b 0.05)", "C1", "s")]
+    def trial(ids, p):
+        return next((trials["%s-%d" % (i, p)] for i in ids if "%s-%d" % (i, p) in trials), None)
+    if not any(trial(ids, 85) for ids, *_ in series):
         print("cylinder: no trials in trials.csv, skipped", file=sys.stderr)
         return
     fig, axes = plt.subplots(1, 3, figsize=(10, 3.4), sharey=True)
@@ -73,10 +78,9 @@ def cylinder(out):
                         color="0.85", label="Table 2 ± 12 points")
         ax.plot(P, ref, "k^-", label="Paper III Table 2")
         key = ("crushing", "branching_merging", "boulders")[k]
-        for s, label, color, marker in series:
-            pts = [(p, 100 * float(trials["%s-%d" % (s, p)][key]),
-                    trials["%s-%d" % (s, p)]["t_reached_us"])
-                   for p in P if "%s-%d" % (s, p) in trials]
+        for ids, label, color, marker in series:
+            pts = [(p, 100 * float(trial(ids, p)[key]), trial(ids, p)["t_reached_us"])
+                   for p in P if trial(ids, p)]
             if not pts:
                 continue
             ax.plot([p for p, _, _ in pts], [v for _, v, _ in pts], marker=marker, color=color,
@@ -84,7 +88,7 @@ def cylinder(out):
             if k == 0:
                 for p, v, t in pts:
                     ax.annotate("%.0f µs" % float(t), (p, v), textcoords="offset points",
-                                xytext=(4, -10 if s == "s1" else 4), fontsize=7, color=color)
+                                xytext=(4, -10 if ids == ("s1",) else 4), fontsize=7, color=color)
         ax.set_title(title)
         ax.set_xlabel("P_peak (MPa)")
         ax.set_xticks(P)
@@ -105,7 +109,7 @@ def crack_cube(out):
              0.0: (1.694, 0.263, 5.07, 1.78), 0.05: (1.881, 0.250, 8.95, 3.46),
              0.07: (1.782, 0.220, 7.12, 2.44), 0.1: (1.702, 0.185, 4.80, 1.13),
              0.15: (1.524, 0.175, 4.24, 0.83)}  # Table IV; s_f None: 2.62E30, no cut-off
-    fig, (a1, a2) = plt.subplots(1, 2, figsize=(10, 3.6))
+    fig, (a1, a2, a3) = plt.subplots(1, 3, figsize=(14, 3.8))
     pp = sorted(paper)
     a1.errorbar(pp, [paper[p][0] for p in pp], yerr=[paper[p][1] for p in pp], fmt="k^",
                 capsize=3, label="Paper IV Table IV (± s.e.)")
@@ -156,6 +160,24 @@ def crack_cube(out):
     a2.set_ylabel("s_f (particles)")
     a2.set_title("cut-off s_f (open marks at top: no cut-off; v: bar reaches ≤ 0)", fontsize=8)
     a2.legend(fontsize=7, loc="center left")
+    # Paper IV Fig. 5(b): n(s) at three levels against Table IV's own fitted lines.
+    ln_c1 = {-0.2: 6.32, 0.0: 7.68, 0.15: 8.14}
+    ns = rows("n_s.csv")
+    for k, p in enumerate(sorted(ln_c1)):
+        pts = [(float(r["s"]), float(r["n"])) for r in ns if r["id"] == "cube_p0_%g" % p]
+        if not pts:
+            continue
+        color = "C%d" % (k + 3)
+        a3.loglog([s for s, _ in pts], [n for _, n in pts], "o", color=color, ms=4,
+                  label="ours, p0 = %+g" % p)
+        a, sf = paper[p][0], paper[p][2]
+        x = [1 + i * 0.25 for i in range(57)]
+        a3.loglog(x, [math.exp(ln_c1[p] - a * math.log(v) - (v / sf if sf else 0)) for v in x],
+                  "-", color=color, lw=1, label="Paper IV fit, p0 = %+g" % p)
+    a3.set_xlabel("fragment size s (particles)")
+    a3.set_ylabel("n(s), 5 packings summed")
+    a3.set_title("n(s) against Table IV's fitted lines (Paper IV Fig. 5b)", fontsize=8)
+    a3.legend(fontsize=6)
     fig.suptitle("Crack cube 3 mm, 0.1 mm, Paper IV Table IV", fontsize=9)
     save(fig, out, "crack_cube_table_iv.svg")
 
@@ -236,7 +258,7 @@ def main():
              "Inflation Ø100 mm, fines regression, Paper II Fig. 4(a)")
     ns_chart(out, ["grinding"], ["150 µs"], 2.9, "Paper II: β = 2.9 (through our n(1))",
              "crushing_slope", "grinding_ns.svg",
-             "Grinding (opposite halves), crushing slope over 1 ≤ s ≤ 100, Paper II Fig. 4(c)")
+             "Grinding, crushing slope over 1 ≤ s ≤ 100 (Paper II Fig. 4c)")
     disk(out)
 
 
