@@ -24,6 +24,8 @@ for arg in "$@"; do
     s4) run s4 "bond damping 1/us" --set material.bond_damping_per_us=1 ;;
     s5) run s5 "bending weight 0.2 (4x)" --set material.bending_factor=0.2 ;;
     s5f) run s5f "bending weight 0.2 (4x), run to the end" --set material.bending_factor=0.2 ;;
+    s7) run s7 "bending weight 0.2 and bond damping 0.1/us" --set material.bending_factor=0.2 \
+          --set material.bond_damping_per_us=0.1 ;;
     s6) run s6 "cube mass rho d^3 (density x 6/pi, HiDEM's code)" \
           --set material.density_kg_m3=4583.662 ;;
     *) echo "unknown trial $arg" >&2; exit 2 ;;
