@@ -19,6 +19,7 @@ run() { id=$1-$P; what=$2; shift 2; $T $CSV "$id" "$what" $JOB $BASE "$@"; }
 for arg in "$@"; do
   case $arg in
     s1) run s1 "Paper III settings (post_scope all_particles)" ;;
+    s1f) run s1f "Paper III settings, run to the end" ;;
     s2) run s2 "post_scope crack_faces" --set load.post_scope=crack_faces ;;
     s3) run s3 "post_scope bonded_only" --set load.post_scope=bonded_only ;;
     s4) run s4 "bond damping 1/us" --set material.bond_damping_per_us=1 ;;
