@@ -171,8 +171,8 @@ inline double safe_dt_s(const Model& m, double safety = 0.5) {
   adj.build(m.particles.size(), m.beams);
   double d_min = 0;
   for (double r : m.particles.radius) d_min = (d_min == 0 || 2 * r < d_min) ? 2 * r : d_min;
-  const double kn = ContactParameters::from(m.material, d_min).stiffness_N_m;
-  return safety * stable_timestep(m, adj, kn, 30).dt_crit_s;
+  const ContactParameters cp = ContactParameters::from(m.material, d_min);
+  return safety * stable_timestep(m, adj, cp.stiffness_N_m, cp.damping_ratio, {}, 30).dt_crit_s;
 }
 
 /// main() for the benchmark executables: measures the triad for 1 thread and for the maximum

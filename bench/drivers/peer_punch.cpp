@@ -81,8 +81,8 @@ int main(int argc, char** argv) {
     }
   Adjacency adj;
   adj.build(p.size(), m.beams);
-  const double kn = ContactParameters::from(m.material, d_m).stiffness_N_m;
-  const StableTimestep st = stable_timestep(m, adj, kn);
+  const ContactParameters cp = ContactParameters::from(m.material, d_m);
+  const StableTimestep st = stable_timestep(m, adj, cp.stiffness_N_m, cp.damping_ratio);
   const std::size_t bonds = m.beams.size();
   Simulation sim(m, {.dt_s = safety * st.dt_crit_s});
   sim.start();

@@ -18,7 +18,8 @@ OUT=${OUT:-$here/dt_scenes.csv}
 columns=(status replicas particles steps dt_s dt_crit_s dt_ratio wall_s scene_build_s run_s
   simulated_us_per_s balance_error max_balance_error fragments largest_mass_fraction
   single_mass_fraction s10_mass_fraction boulders crushing alpha alpha_err s_f s_f_err
-  fine_slope fine_slope_err broken_beams)
+  fine_slope fine_slope_err fines_alpha fines_alpha_err fines_alpha_weighted mpf_crushing
+  mpf_branching_merging mpf_boulders broken_beams)
 echo "uptime before: $(uptime)" >&2
 [[ ${APPEND:-0} == 1 && -s $OUT ]] || sweep_header scene dt_safety
 for scene in $SCENES; do

@@ -90,6 +90,13 @@ def main():
         "crushing": get(result, ["fit", "mass_fractions", "crushing"]),
         "broken_beams": result.get("broken_beams"),
         "selected": get(result, ["fit", "selected"]),
+        "fines_alpha": get(result, ["estimators", "fines_regression", "alpha"]),
+        "fines_alpha_err": get(result, ["estimators", "fines_regression", "alpha_err"]),
+        "fines_alpha_weighted": get(result, ["estimators", "fines_regression", "weighted", "alpha"]),
+        "mpf_crushing": get(result, ["estimators", "mpf_eq3", "crushing"]),
+        "mpf_branching_merging": get(result, ["estimators", "mpf_eq3", "branching_merging"]),
+        "mpf_boulders": get(result, ["estimators", "mpf_eq3", "boulders"]),
+        "crushing_slope_beta": get(result, ["estimators", "crushing_slope", "beta"]),
         "status": status(result),
     }
     out = []

@@ -1,6 +1,7 @@
 // Driver for the speed-vs-accuracy charts (bench/speed_accuracy/run_all.sh):
 //   sa_driver dt_sweep OUT.csv [dt_safety ...]   time-step sweep on an elastic wave problem
 //   sa_driver threads  OUT.csv [cells ...]       thread scaling 1 → max of a full step
+//   sa_driver crushed  OUT.csv [dt_safety ...]   stability of crushed, confined contact clusters
 // Every row carries the 1-minute load average read when it finished (the machine is shared).
 #include <omp.h>
 
@@ -15,6 +16,8 @@
 #include "bench/bench_support.h"
 #include "bench/host_load.h"
 #include "engine/kernel/simulation.h"
+#include "engine/kernel/stable_timestep.h"
+#include "engine/scene/scene_builder.h"
 #include "engine/verify/wave_bar.h"
 
 namespace {
@@ -128,11 +131,118 @@ int threads_sweep(const std::string& out, std::vector<int> cells) {
   return 0;
 }
 
+// The stiffest contact modes a run can meet: a crushed zone, where every particle has lost its
+// beams and presses on all its neighbours. FCC (twelve contacts each, the densest packing of
+// equal spheres) or a random packing, every beam broken, squeezed by 0.1 % so every neighbour
+// overlaps, the outer layer clamped so the cluster stays compressed, random velocities; run at
+// dt = dt_safety × dt_crit (the job's dt_crit: contact mode and beams; the crushed zone's limit
+// 2/omega_crushed_zone beside it as dt_over_crushed_zone_limit) for 3000 steps, with the
+// default contact dashpot (restitution 0.5), a stronger one (0.1), none (1), and with friction. An unstable mode shows as
+// energy growth: "diverged" when the balance error passes 1.
+Model crushed(bool fcc, double restitution, double friction) {
+  Material mat;
+  mat.restitution = restitution;
+  mat.friction = friction;
+  const nlohmann::json scene = {{"kind", "box"},
+                                {"size_mm", {1.0, 1.0, 1.0}},
+                                {"particle_diameter_mm", 0.1},
+                                {"particle_diameter_2_mm", 0.0},
+                                {"fraction_2", 0.0},
+                                {"packing", fcc ? "fcc" : "random"},
+                                {"bond_tolerance", 0.1},
+                                {"beam_width_factor", 0.6},
+                                {"diameter_mm", 140.0},
+                                {"length_mm", 280.0},
+                                {"hole_diameter_mm", 0.0}};
+  Model m = build_scene(scene, mat, 3);
+  ParticleStore& p = m.particles;
+  for (auto& flag : m.beams.intact) flag = 0;
+  m.beams.compact();
+  double lo[3] = {1e30, 1e30, 1e30}, hi[3] = {-1e30, -1e30, -1e30};
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const double c[3] = {p.px[i], p.py[i], p.pz[i]};
+    for (int a = 0; a < 3; ++a) lo[a] = std::min(lo[a], c[a]), hi[a] = std::max(hi[a], c[a]);
+  }
+  const double centre[3] = {0.5 * (lo[0] + hi[0]), 0.5 * (lo[1] + hi[1]), 0.5 * (lo[2] + hi[2])};
+  std::mt19937_64 rng(17);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    double* c[3] = {&p.px[i], &p.py[i], &p.pz[i]};
+    bool outer = false;
+    for (int a = 0; a < 3; ++a) {
+      outer = outer || *c[a] - lo[a] < 1e-4 || hi[a] - *c[a] < 1e-4;
+      *c[a] = centre[a] + (1 - 1e-3) * (*c[a] - centre[a]);
+    }
+    p.tag[i] |= tag::lost_beam;
+    if (outer) {
+      p.inv_mass[i] = p.inv_inertia[i] = 0;
+      p.tag[i] |= tag::fixed;
+    } else {
+      p.vx[i] = 0.1 * u(rng); p.vy[i] = 0.1 * u(rng); p.vz[i] = 0.1 * u(rng);
+    }
+  }
+  return m;
+}
+
+int crushed_sweep(const std::string& out, std::vector<double> safeties) {
+  if (safeties.empty()) safeties = {0.5, 0.6, 0.7, 0.8, 0.9, 0.95, 1.0, 1.05, 1.1};
+  std::ofstream f(out);
+  f << "cluster,restitution,friction,particles,dt_safety,dt_s,dt_crit_s,omega_contact_rad_s,"
+       "omega_crushed_zone_rad_s,dt_over_crushed_zone_limit,omega_beams_rad_s,steps,status,max_balance_error,load1\n";
+  struct Case {
+    bool fcc;
+    double restitution, friction;
+  };
+  for (const Case c : {Case{true, 0.5, 0}, Case{true, 0.1, 0}, Case{true, 1.0, 0},
+                       Case{true, 0.5, 0.5}, Case{false, 0.5, 0}, Case{false, 1.0, 0}}) {
+    {
+      const bool fcc = c.fcc;
+      const double e = c.restitution;
+      const Model base = crushed(fcc, e, c.friction);
+      Adjacency adj;
+      adj.build(base.particles.size(), base.beams);
+      const ContactParameters cp = ContactParameters::from(base.material, 1e-4);
+      const StableTimestep st = stable_timestep(base, adj, cp.stiffness_N_m, cp.damping_ratio);
+      for (double s : safeties) {
+        Model m = base;
+        Simulation sim(m, {.dt_s = s * st.dt_crit_s});
+        sim.start();
+        std::string status = "completed";
+        double worst = 0;
+        std::uint64_t steps = 0;
+        for (; steps < 3000; ++steps) {
+          sim.step();
+          if (steps % 50 != 49) continue;
+          if (!sim.state_finite()) {
+            status = "non_finite";
+            break;
+          }
+          worst = std::max(worst, sim.energy().balance_error);
+          if (!(worst <= 1.0)) {
+            status = "diverged";
+            break;
+          }
+        }
+        char line[512];
+        std::snprintf(line, sizeof line, "%s,%g,%g,%zu,%g,%.6e,%.6e,%.6e,%.6e,%.4f,%.6e,%llu,%s,%.4e,%.2f\n",
+                      fcc ? "fcc" : "random", e, c.friction, m.particles.size(), s, s * st.dt_crit_s,
+                      st.dt_crit_s, st.omega_contact_rad_s, st.omega_crushed_zone_rad_s,
+                      s * st.dt_crit_s * st.omega_crushed_zone_rad_s / 2.0, st.omega_beams_rad_s,
+                      static_cast<unsigned long long>(steps), status.c_str(), worst, bench::load1());
+        f << line << std::flush;
+        std::cout << line << std::flush;
+      }
+    }
+  }
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   const std::string usage =
-      "usage: sa_driver dt_sweep OUT.csv [dt_safety ...] | sa_driver threads OUT.csv [cells ...]\n";
+      "usage: sa_driver dt_sweep OUT.csv [dt_safety ...] | sa_driver threads OUT.csv [cells ...]"
+      " | sa_driver crushed OUT.csv [dt_safety ...]\n";
   if (argc < 3) {
     std::cerr << usage;
     return 2;
@@ -142,6 +252,11 @@ int main(int argc, char** argv) {
     std::vector<double> v;
     for (int k = 3; k < argc; ++k) v.push_back(std::stod(argv[k]));
     return dt_sweep(out, v);
+  }
+  if (mode == "crushed") {
+    std::vector<double> v;
+    for (int k = 3; k < argc; ++k) v.push_back(std::stod(argv[k]));
+    return crushed_sweep(out, v);
   }
   if (mode == "threads") {
     std::vector<int> v;

@@ -80,7 +80,7 @@ struct ReplicaOutcome {
     return {{"scene_summary", scene_summary},
             {"energy", energy.to_json()},
             {"dt", {dt.dt_crit_s, dt.omega_beams_rad_s, dt.omega_contact_rad_s, dt.lanczos_iterations,
-                    dt.bond_damping_rate_per_s}},
+                    dt.bond_damping_rate_per_s, dt.omega_beams_bound_rad_s, dt.omega_crushed_zone_rad_s}},
             {"dt_s", dt_s},
             {"steps", steps},
             {"particles", particles},
@@ -104,6 +104,9 @@ struct ReplicaOutcome {
     o.dt.omega_contact_rad_s = dt[2].get<double>();
     o.dt.lanczos_iterations = dt[3].get<int>();
     o.dt.bond_damping_rate_per_s = dt[4].get<double>();
+    // Absent in older checkpoints.
+    if (dt.size() > 5) o.dt.omega_beams_bound_rad_s = dt[5].get<double>();
+    if (dt.size() > 6) o.dt.omega_crushed_zone_rad_s = dt[6].get<double>();
     o.dt_s = j.at("dt_s").get<double>();
     o.steps = j.at("steps").get<std::uint64_t>();
     o.particles = j.at("particles").get<std::uint64_t>();
@@ -149,6 +152,15 @@ class JobRunner {
   void event(EventLevel level, const std::string& message) const {
     if (control_.on_event) control_.on_event(level, message);
   }
+  /// One warning per run for each `prefix` (replicas repeat the first replica's numbers).
+  void warn_once(const std::string& prefix, const std::string& message) {
+    const bool warned = std::any_of(warnings_.begin(), warnings_.end(), [&](const json& w) {
+      return w.get<std::string>().rfind(prefix, 0) == 0;
+    });
+    if (warned) return;
+    warnings_.push_back(message);
+    event(EventLevel::warning, message);
+  }
   double wall_s() const { return seconds_since(wall0_); }
 
   const json& job_;
@@ -158,6 +170,7 @@ class JobRunner {
   Material material_;
   double t_end_s_ = 0, history_every_s_ = 0, checkpoint_every_s_ = 0, checkpoint_every_wall_s_ = 0;
   int replicas_ = 1;
+  double dt_over_dt_crit_ = 0;  // the running replica's, for progress
   std::uint64_t seed_ = 0;
   std::optional<CheckpointContents> resume_;
   int first_replica_ = 0;
@@ -304,6 +317,8 @@ void JobRunner::report_progress(const Simulation& s, int rep, std::uint64_t part
   p.simulated_us = s.time_s() * 1e6;
   p.t_end_us = t_end_s_ * 1e6;
   p.particle_steps_per_s = rep_wall_s > 0 ? double(s.steps()) * particles / rep_wall_s : 0;
+  p.simulated_us_per_s = rep_wall_s > 0 ? p.simulated_us / rep_wall_s : 0;
+  p.dt_over_dt_crit = dt_over_dt_crit_;
   p.broken_beams = s.broken_beams();
   p.step = s.steps();
   p.replica = rep;
@@ -314,6 +329,7 @@ void JobRunner::report_progress(const Simulation& s, int rep, std::uint64_t part
                {"step", p.step},             {"simulated_us", p.simulated_us},
                {"t_end_us", p.t_end_us},     {"fraction", p.fraction},
                {"broken_beams", p.broken_beams}, {"particle_steps_per_s", p.particle_steps_per_s},
+               {"simulated_us_per_s", p.simulated_us_per_s}, {"dt_over_dt_crit", p.dt_over_dt_crit},
                {"eta_s", p.eta_s},           {"wall_s", wall_s()},
                {"checkpoint", last_checkpoint_}, {"updated_utc", utc_timestamp()}};
   if (!dir_.empty()) {
@@ -412,8 +428,7 @@ ReplicaOutcome JobRunner::run_replica(int rep) {
   try {
     const Stopwatch timestep_watch;
     monitor.poll("timestep", 0.0);
-    o.dt = stable_timestep(model, adj, cp.stiffness_N_m);
-    monitor.poll("timestep", 1.0);
+    o.dt = stable_timestep(model, adj, cp.stiffness_N_m, cp.damping_ratio, monitor);
     o.timestep_s = timestep_watch.seconds();
   } catch (const Cancelled& c) {
     cancelled_while_building(c);
@@ -429,17 +444,23 @@ ReplicaOutcome JobRunner::run_replica(int rep) {
     throw InputError("/run/dt_safety", m.str());
   }
   o.dt_s = dt_safety * o.dt.dt_crit_s;
-  const bool warned = std::any_of(warnings_.begin(), warnings_.end(), [](const json& w) {
-    return w.get<std::string>().rfind("unsafe:", 0) == 0;
-  });
-  if (dt_safety > 1 && !warned) {  // once per run: the first replica's numbers
+  if (dt_safety > 1) {
     std::ostringstream m;
     m << "unsafe: run.dt_safety = " << dt_safety << " puts dt = " << o.dt_s << " s above the critical time step "
       << o.dt.dt_crit_s << " s, where the leapfrog is unstable; \"unsafe\": true allowed it, so check the "
       << "energy balance before trusting this result";
-    warnings_.push_back(m.str());
-    event(EventLevel::warning, m.str());
+    warn_once("unsafe:", m.str());
   }
+  if (o.dt.omega_crushed_zone_rad_s * o.dt_s > 2.0) {
+    std::ostringstream m;
+    m << "crushed zone: dt = " << o.dt_s << " s (run.dt_safety " << dt_safety
+      << ") is above the stability limit of a densely crushed region, "
+      << 2.0 / o.dt.omega_crushed_zone_rad_s << " s (" << 2.0 / (o.dt.omega_crushed_zone_rad_s * o.dt.dt_crit_s)
+      << " dt_crit at this restitution): fully broken, confined particles may diverge; check the "
+      << "energy balance, or lower run.dt_safety";
+    warn_once("crushed zone:", m.str());
+  }
+  dt_over_dt_crit_ = dt_safety;
   const std::uint64_t total = step_at(t_end_s_, o.dt_s);
   // Snapshots show the first packing only.
   std::optional<VtkSchedule> vtk = rep == 0 && control_.snapshots
@@ -593,7 +614,10 @@ json JobRunner::result_document() const {
   result["scene"] = first.scene_summary;
   result["dt_s"] = first.dt_s;
   result["dt_crit_s"] = first.dt.dt_crit_s;
+  result["dt_over_dt_crit"] = first.dt_s / first.dt.dt_crit_s;
   result["stable_timestep"] = {{"omega_beams_rad_s", first.dt.omega_beams_rad_s},
+                               {"omega_beams_bound_rad_s", first.dt.omega_beams_bound_rad_s},
+                               {"omega_crushed_zone_rad_s", first.dt.omega_crushed_zone_rad_s},
                                {"omega_contact_rad_s", first.dt.omega_contact_rad_s},
                                {"bond_damping_rate_per_s", first.dt.bond_damping_rate_per_s},
                                {"lanczos_iterations", first.dt.lanczos_iterations}};
@@ -620,10 +644,11 @@ json JobRunner::result_document() const {
   result["replicas"] = reps;
   result["state_hash"] = hex64(combined_hash);
   const double wall = wall_s();
-  double run_s = 0, scene_build_s = 0, timestep_s = 0;
+  double run_s = 0, scene_build_s = 0, timestep_s = 0, simulated_us = 0;
   SceneSummary::StageTimes stages;
   for (const auto& o : outcomes_) {
     run_s += o.wall_s;
+    simulated_us += static_cast<double>(o.steps) * o.dt_s * 1e6;
     scene_build_s += o.scene_build_s;
     stages.packing_s += o.build_times.packing_s;
     stages.beams_s += o.build_times.beams_s;
@@ -642,7 +667,8 @@ json JobRunner::result_document() const {
                         {"sort_s", stages.sort_s},
                         {"finish_s", stages.finish_s},
                         {"timestep_s", timestep_s}}},
-                      {"run_particle_steps_per_s", run_s > 0 ? total_particle_steps_ / run_s : 0.0}};
+                      {"run_particle_steps_per_s", run_s > 0 ? total_particle_steps_ / run_s : 0.0},
+                      {"simulated_us_per_s", wall > 0 ? simulated_us / wall : 0.0}};
   json analyzed = analysis::analyze_fragments(
       sizes_, volumes_, analysis::fit_options_from_json(job_["analysis"], "/analysis"));
   for (auto it = analyzed.begin(); it != analyzed.end(); ++it) result[it.key()] = it.value();

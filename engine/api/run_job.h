@@ -27,6 +27,8 @@ struct Progress {
   double simulated_us = 0;
   double t_end_us = 0;
   double particle_steps_per_s = 0;
+  double simulated_us_per_s = 0;  ///< simulated µs per wall second of this replica's stepping
+  double dt_over_dt_crit = 0;     ///< dt_s / dt_crit_s (run.dt_safety)
   std::uint64_t broken_beams = 0;
   std::uint64_t step = 0;
   double eta_s = 0;               ///< wall seconds left, estimated

@@ -87,7 +87,7 @@ double patch_dt_crit_s(const json& job) {
   Adjacency adj;
   adj.build(model.particles.size(), model.beams);
   const ContactParameters cp = ContactParameters::from(material, summary.d_min_m);
-  const double dt = stable_timestep(model, adj, cp.stiffness_N_m).dt_crit_s;
+  const double dt = stable_timestep(model, adj, cp.stiffness_N_m, cp.damping_ratio).dt_crit_s;
   if (cache.size() > 256) cache.clear();
   cache[key] = dt;
   return dt;

@@ -111,8 +111,10 @@ std::string progress_text(const Progress& p, int replicas) {
     return line;
   }
   std::snprintf(line, sizeof line,
-                "[%5.1f%%]%s t = %.3g / %.3g µs | %.3g particle-steps/s | %llu broken beams | ETA %s",
-                100.0 * p.fraction, replica.c_str(), p.simulated_us, p.t_end_us, p.particle_steps_per_s,
+                "[%5.1f%%]%s t = %.3g / %.3g µs | %.3g µs/s at dt %.2f dt_crit | %.3g particle-steps/s | "
+                "%llu broken beams | ETA %s",
+                100.0 * p.fraction, replica.c_str(), p.simulated_us, p.t_end_us, p.simulated_us_per_s,
+                p.dt_over_dt_crit, p.particle_steps_per_s,
                 static_cast<unsigned long long>(p.broken_beams), duration_text(p.eta_s).c_str());
   return line;
 }

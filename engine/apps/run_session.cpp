@@ -90,7 +90,8 @@ std::string summary_text(const json& result, const fs::path& written) {
   s += line("status     %s\n", result.value("status", std::string("?")));
   s += line("particles  %s   beams %s   (%s beams/particle)\n", number_text(result, "/scene/particles"),
             number_text(result, "/scene/beams"), number_text(result, "/scene/beams_per_particle", "%.3g"));
-  s += line("steps      %s   dt %s s\n", number_text(result, "/timing/steps"), number_text(result, "/dt_s", "%.3g"));
+  s += line("steps      %s   dt %s s (%s dt_crit)\n", number_text(result, "/timing/steps"),
+            number_text(result, "/dt_s", "%.3g"), number_text(result, "/dt_over_dt_crit", "%.2f"));
   s += line("fragments  %s   largest %s of the mass\n", number_text(result, "/fragments/count"),
             number_text(result, "/fragments/largest_mass_fraction", "%.3g"));
   if (const json* fit = at(result, "/fit"); fit && fit->is_object()) {
@@ -104,8 +105,9 @@ std::string summary_text(const json& result, const fs::path& written) {
   s += line("energy     balance error %s\n", number_text(result, "/energy/balance_error", "%.3g"));
   s += line("wall time  %s s   (%s particle-steps/s)\n", number_text(result, "/timing/wall_s", "%.3g"),
             number_text(result, "/timing/particle_steps_per_s", "%.3g"));
-  s += line("           scene build %s s, stepping %s s\n", number_text(result, "/timing/scene_build_s", "%.3g"),
-            number_text(result, "/timing/run_s", "%.3g"));
+  s += line("           scene build %s s, stepping %s s, %s simulated µs per wall s\n",
+            number_text(result, "/timing/scene_build_s", "%.3g"), number_text(result, "/timing/run_s", "%.3g"),
+            number_text(result, "/timing/simulated_us_per_s", "%.3g"));
   return s;
 }
 

@@ -37,7 +37,7 @@ VerificationResult restitution() {
     const ContactParameters cp = ContactParameters::from(mat, d);
     // Fine steps so the collision is resolved by ~1000 steps: the case tests the contact law,
     // not the time discretization.
-    const double dt = 0.05 * stable_timestep(m, adj, cp.stiffness_N_m).dt_crit_s;
+    const double dt = 0.05 * stable_timestep(m, adj, cp.stiffness_N_m, cp.damping_ratio).dt_crit_s;
     Simulation sim(m, {.dt_s = dt, .fracture = false, .contacts = true});
     sim.start();
     for (int s = 0; s < 2000000; ++s) {

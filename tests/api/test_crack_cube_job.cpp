@@ -144,7 +144,7 @@ TEST(CrackCubeJob, SmallCubeFracturesFromTheCrackTip) {
   Adjacency adj;
   adj.build(model.particles.size(), model.beams);
   const ContactParameters cp = ContactParameters::from(model.material, 1e-4);
-  const double dt = 0.5 * stable_timestep(model, adj, cp.stiffness_N_m).dt_crit_s;
+  const double dt = 0.5 * stable_timestep(model, adj, cp.stiffness_N_m, cp.damping_ratio).dt_crit_s;
   Simulation sim(model, {.dt_s = dt});
   add_job_loads(job, model, sim);
   sim.start();

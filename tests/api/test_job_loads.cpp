@@ -64,7 +64,7 @@ TEST(JobLoads, BlastDamageStartsAtTheBorehole) {
   Adjacency adj;
   adj.build(model.particles.size(), model.beams);
   const ContactParameters cp = ContactParameters::from(model.material, summary.d_min_m);
-  const double dt = 0.5 * stable_timestep(model, adj, cp.stiffness_N_m).dt_crit_s;
+  const double dt = 0.5 * stable_timestep(model, adj, cp.stiffness_N_m, cp.damping_ratio).dt_crit_s;
   Simulation sim(model, {.dt_s = dt});
   add_job_loads(job, model, sim);
   sim.start();

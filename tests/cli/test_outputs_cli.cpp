@@ -197,9 +197,26 @@ TEST_F(OutputsCli, UnsafeTimeStepIsRecordedAsAWarning) {
                               "run.dt_safety=1.05", "--set", "run.t_end_us=0.5", "--set", "run.max_energy_error=10"});
   const json r = result(dir_ / "run");
   ASSERT_TRUE(r.contains("warnings")) << o.err;
-  ASSERT_EQ(r["warnings"].size(), 1u);
+  ASSERT_EQ(r["warnings"].size(), 2u) << r["warnings"];  // above dt_crit is above the crushed zone's limit too
   EXPECT_TRUE(has(r["warnings"][0].get<std::string>(), "unsafe: run.dt_safety = 1.05")) << r["warnings"];
+  EXPECT_TRUE(has(r["warnings"][1].get<std::string>(), "crushed zone:")) << r["warnings"];
   EXPECT_TRUE(has(read_text(dir_ / "run" / "log.txt"), "unsafe: run.dt_safety"));
+}
+
+TEST_F(OutputsCli, StepAboveTheCrushedZoneLimitIsWarned) {
+  // Restitution 0.5: a densely crushed region is stable up to 0.806 dt_crit (stable_timestep.h).
+  write("job.json", kJob);
+  for (const auto& [safety, warned] : {std::pair{"0.85", true}, std::pair{"0.78", false}}) {
+    const fs::path out = dir_ / (std::string("run_") + safety);
+    const Outcome o = brisance({"run", "job.json", "--out", out.string(), "-q", "--set",
+                                std::string("run.dt_safety=") + safety, "--set", "run.t_end_us=0.2"});
+    ASSERT_EQ(o.exit_code, 0) << o.err;
+    const json r = result(out);
+    EXPECT_EQ(r.contains("warnings"), warned) << safety << ": " << r.value("warnings", json());
+    if (warned) EXPECT_TRUE(has(r["warnings"][0].get<std::string>(), "crushed zone: dt = ")) << r["warnings"];
+    const json& st = r["stable_timestep"];
+    EXPECT_NEAR(2.0 / (st["omega_crushed_zone_rad_s"].get<double>() * r["dt_crit_s"].get<double>()), 0.806, 0.002);
+  }
 }
 
 TEST_F(OutputsCli, SweepRunsTheGridSummarisesAndResumes) {

@@ -34,7 +34,7 @@ inline JobSetup job_setup(const char* name, const std::vector<std::string>& sets
   Adjacency adj;
   adj.build(s.model.particles.size(), s.model.beams);
   const ContactParameters cp = ContactParameters::from(material, summary.d_min_m);
-  const StableTimestep dt = stable_timestep(s.model, adj, cp.stiffness_N_m);
+  const StableTimestep dt = stable_timestep(s.model, adj, cp.stiffness_N_m, cp.damping_ratio);
   s.settings.dt_s = s.job["run"]["dt_safety"].get<double>() * dt.dt_crit_s;
   s.settings.neighbor_skin_m =
       s.job["run"]["neighbor_skin_fraction"].get<double>() * summary.d_min_m;

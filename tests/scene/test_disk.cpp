@@ -114,7 +114,7 @@ TEST(DiskScene, HeldInItsPlane) {
   adj.build(model.particles.size(), model.beams);
   const ContactParameters cp = ContactParameters::from(mat, 1e-3);
   SimulationSettings settings;
-  settings.dt_s = 0.5 * stable_timestep(model, adj, cp.stiffness_N_m).dt_crit_s;
+  settings.dt_s = 0.5 * stable_timestep(model, adj, cp.stiffness_N_m, cp.damping_ratio).dt_crit_s;
   Simulation sim(model, settings);
   add_job_loads(job, model, sim);
   const double z0 = model.particles.pz[0];
