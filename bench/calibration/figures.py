@@ -7,7 +7,8 @@ usage: figures.py [OUT_DIR]      (default: docs/figures of the repository)
   cylinder_table2.svg      Paper III Table 2: Eq. 3 crushing / branching-merging / boulder mass
                            fractions against P_peak (trials.csv: k_b 0.2, the chosen setting,
                            trial s5f where run to the end, else s5; and k_b 0.05, Paper III's
-                           settings as stated, s1), the +-12-point band.
+                           settings as stated, s1f where run to the end, else s1), the
+                           +-12-point band.
   crack_cube_table_iv.svg  Paper IV Table IV: the fines' alpha (unweighted and 1/sqrt(ln s)
                            weighted) and s_f against p0 (crack_cube_table_iv.csv) with the
                            paper's values and standard errors; on the log s_f axis an error bar
@@ -64,7 +65,7 @@ def cylinder(out):
     trials = {r["trial"]: r for r in rows("trials.csv")}
     # A trial run to the end (s5f) replaces the one stopped early (s5) where both exist.
     series = [(("s5f", "s5"), "ours, k_b 0.2 (chosen at 85 MPa)", "C0", "o"),
-              (("s1",), "ours, Paper III settings as stated (k_b 0.05)", "C1", "s")]
+              (("s1f", "s1"), "ours, Paper III settings as stated (k_b 0.05)", "C1", "s")]
     def trial(ids, p):
         return next((trials["%s-%d" % (i, p)] for i in ids if "%s-%d" % (i, p) in trials), None)
     if not any(trial(ids, 85) for ids, *_ in series):
@@ -88,7 +89,7 @@ def cylinder(out):
             if k == 0:
                 for p, v, t in pts:
                     ax.annotate("%.0f µs" % float(t), (p, v), textcoords="offset points",
-                                xytext=(4, -10 if ids == ("s1",) else 4), fontsize=7, color=color)
+                                xytext=(4, -10 if ids[0] == "s1f" else 4), fontsize=7, color=color)
         ax.set_title(title)
         ax.set_xlabel("P_peak (MPa)")
         ax.set_xticks(P)
