@@ -16,6 +16,30 @@ struct ChordLanes {
   double dx[kBeamChunk], dy[kBeamChunk], dz[kBeamChunk];
   double root[kBeamChunk];  ///< d·d, then √(d·d)
 };
+
+/// Everything one undamped lane reads, gathered from the particle and beam arrays into
+/// contiguous lanes first (a plain scalar copy), so the arithmetic loop reads unit-stride
+/// arrays only: the compiler's emulated gathers and index bookkeeping inside the vector loop
+/// cost more than the arithmetic itself.
+struct BeamLanes {
+  double dx[kBeamChunk], dy[kBeamChunk], dz[kBeamChunk];
+  double root[kBeamChunk];  ///< d·d, then √(d·d)
+  double qiw[kBeamChunk], qix[kBeamChunk], qiy[kBeamChunk], qiz[kBeamChunk];
+  double qjw[kBeamChunk], qjx[kBeamChunk], qjy[kBeamChunk], qjz[kBeamChunk];
+};
+
+/// The beam arrays of a chunk as lanes: the store's own arrays from k0 for a run of
+/// consecutive beams, or copies of the beams `ids`.
+struct BeamRowLanes {
+  const double *ax, *ay, *az, *L0;
+  const float* factor;
+  const std::uint8_t* intact;
+};
+struct BeamRowCopies {
+  double ax[kBeamChunk], ay[kBeamChunk], az[kBeamChunk], L0[kBeamChunk];
+  float factor[kBeamChunk];
+  std::uint8_t intact[kBeamChunk];
+};
 }  // namespace
 
 BeamChunkInput::BeamChunkInput(const Model& m, bool allow)
@@ -130,15 +154,72 @@ namespace {
 #endif
 }
 
+/// Lane c of a gathered chunk: the arithmetic of chord() and lane(), in the same order.
+[[gnu::always_inline]] inline void gathered_lane(const BeamChunkInput& in, const BeamLanes& g,
+                                                 const BeamRowLanes& r, int c, BeamChunk& out) {
+  const BeamDeformation d = beam_deformation_from_root(
+      Vec3{g.dx[c], g.dy[c], g.dz[c]}, g.root[c], Quat{g.qiw[c], g.qix[c], g.qiy[c], g.qiz[c]},
+      Quat{g.qjw[c], g.qjx[c], g.qjy[c], g.qjz[c]}, Vec3{r.ax[c], r.ay[c], r.az[c]});
+  const double L0 = r.L0[c];
+  const double f = r.factor[c] / L0;
+  const BeamLoads l = beam_loads(d, L0, {f * in.EA, f * in.EI, f * in.GIc});
+  const bool intact = r.intact[c] != 0;
+  const bool brk = breaks(d, L0, in.bending_factor, in.eps_crit);
+  out.fx[c] = l.force_i.x;
+  out.fy[c] = l.force_i.y;
+  out.fz[c] = l.force_i.z;
+  out.tix[c] = l.torque_i.x;
+  out.tiy[c] = l.torque_i.y;
+  out.tiz[c] = l.torque_i.z;
+  out.tjx[c] = l.torque_j.x;
+  out.tjy[c] = l.torque_j.y;
+  out.tjz[c] = l.torque_j.z;
+  out.state[c] = static_cast<std::int32_t>(intact) * (1 + static_cast<std::int32_t>(brk));
+}
+
+/// Gathers the particle data of beams id(c) into `g`, then computes the lanes.
 template <class BeamId>
-[[gnu::always_inline]] inline void chunk(const BeamChunkInput& in, BeamId id, int count,
-                                         BeamChunk& out) {
-  ChordLanes ch;
+[[gnu::always_inline]] inline void gathered_chunk(const BeamChunkInput& in, BeamId id, int count,
+                                                  const BeamRowLanes& rows, BeamChunk& out) {
+  BeamLanes g;
+  for (int c = 0; c < count; ++c) {
+    const std::size_t k = id(c);
+    const std::uint32_t i = in.bi[k], j = in.bj[k];
+    g.dx[c] = in.px[j] - in.px[i];
+    g.dy[c] = in.py[j] - in.py[i];
+    g.dz[c] = in.pz[j] - in.pz[i];
+    g.qiw[c] = in.qw[i]; g.qix[c] = in.qx[i]; g.qiy[c] = in.qy[i]; g.qiz[c] = in.qz[i];
+    g.qjw[c] = in.qw[j]; g.qjx[c] = in.qx[j]; g.qjy[c] = in.qy[j]; g.qjz[c] = in.qz[j];
+  }
 #pragma omp simd
-  for (int c = 0; c < count; ++c) chord(in, id(c), c, ch);
-  square_roots(ch.root, count);
+  for (int c = 0; c < count; ++c)
+    g.root[c] = g.dx[c] * g.dx[c] + g.dy[c] * g.dy[c] + g.dz[c] * g.dz[c];
+  square_roots(g.root, count);
 #pragma omp simd
-  for (int c = 0; c < count; ++c) lane(in, id(c), c, ch, out);
+  for (int c = 0; c < count; ++c) gathered_lane(in, g, rows, c, out);
+}
+
+/// Consecutive beams k0...: their rows are read in place.
+[[gnu::always_inline]] inline void chunk_run(const BeamChunkInput& in, std::size_t k0, int count,
+                                             BeamChunk& out) {
+  const BeamRowLanes rows{in.ax + k0, in.ay + k0, in.az + k0, in.rest_length + k0,
+                          in.stiffness_factor + k0, in.intact + k0};
+  gathered_chunk(in, [k0](int c) -> std::size_t { return k0 + c; }, count, rows, out);
+}
+
+/// Beams ids[c]: their rows are copied into lanes first.
+[[gnu::always_inline]] inline void chunk_ids(const BeamChunkInput& in, const std::uint32_t* ids,
+                                             int count, BeamChunk& out) {
+  BeamRowCopies copy;
+  for (int c = 0; c < count; ++c) {
+    const std::uint32_t k = ids[c];
+    copy.ax[c] = in.ax[k]; copy.ay[c] = in.ay[k]; copy.az[c] = in.az[k];
+    copy.L0[c] = in.rest_length[k];
+    copy.factor[c] = in.stiffness_factor[k];
+    copy.intact[c] = in.intact[k];
+  }
+  const BeamRowLanes rows{copy.ax, copy.ay, copy.az, copy.L0, copy.factor, copy.intact};
+  gathered_chunk(in, [ids](int c) -> std::size_t { return ids[c]; }, count, rows, out);
 }
 
 template <class BeamId>
@@ -163,9 +244,9 @@ __attribute__((target_clones("avx2", "default"))) void compute_beam_chunk(
     const BeamChunkInput& in, const std::uint32_t* ids, std::size_t k0, int count,
     BeamChunk& out) {
   if (ids)
-    chunk(in, [ids](int c) -> std::size_t { return ids[c]; }, count, out);
+    chunk_ids(in, ids, count, out);
   else
-    chunk(in, [k0](int c) -> std::size_t { return k0 + c; }, count, out);
+    chunk_run(in, k0, count, out);
 }
 
 __attribute__((target_clones("avx2", "default"))) void compute_damped_beam_chunk(
