@@ -118,7 +118,8 @@ struct DampingAccumulators {
 
 template <bool kDamped>
 BeamPassTotals beam_pass_impl(Model& m, const Adjacency& adj, bool allow_fracture,
-                             double contact_stiffness_N_m, BondDampingSums* damping) {
+                             double contact_stiffness_N_m, BondDampingSums* damping,
+                             BeamPassScratch& scratch) {
   ParticleStore& p = m.particles;
   BeamStore& b = m.beams;
   const PassConstants c(m);
@@ -133,6 +134,14 @@ BeamPassTotals beam_pass_impl(Model& m, const Adjacency& adj, bool allow_fractur
   std::uint32_t* tags = p.tag.data();
   const Accumulators acc(p);
   const DampingAccumulators dacc(damping);
+  // Undamped, the owner hands each crossing beam's loads to phase 2 (CrossingLoads); damped
+  // passes compute crossing beams again on the j side.
+  constexpr bool kHandOver = !kDamped;
+  const std::size_t block = adj.block_particles;
+  if (kHandOver && scratch.crossing.size() != adj.incoming.size())
+    scratch.crossing.resize(adj.incoming.size());
+  CrossingLoads* const handed = scratch.crossing.data();
+  const std::uint32_t* const crossing_slot = adj.crossing_slot.data();
   // Phase 1: the block's own beams, chunk by chunk in owner order; loads go to i, and to j
   // when j is in the block. Fracture is decided here, once per beam.
   auto own = [&](std::size_t p0, std::size_t p1) {
@@ -172,6 +181,9 @@ BeamPassTotals beam_pass_impl(Model& m, const Adjacency& adj, bool allow_fractur
       }
     };
     const std::size_t span = p1 - p0;
+    std::uint32_t next_crossing = adj.crossing_offset[p0 / block];
+    CrossingLoads* const hand = handed;
+    const std::uint32_t* const slot = crossing_slot;
     const std::uint32_t a_end = adj.first[p1];
     for (std::uint32_t a0 = adj.first[p0]; a0 < a_end; a0 += kBeamChunk) {
       const int count = static_cast<int>(std::min<std::uint32_t>(kBeamChunk, a_end - a0));
@@ -184,6 +196,11 @@ BeamPassTotals beam_pass_impl(Model& m, const Adjacency& adj, bool allow_fractur
           run_i = i;
         }
         const bool local = std::size_t{j} - p0 < span;  // p0 ≤ j < p1
+        if constexpr (kHandOver) {
+          if (std::size_t{j} - p0 >= block)  // j in another block (p0 starts a block)
+            hand[slot[next_crossing++]] = {ch.fx[l],  ch.fy[l],  ch.fz[l],   ch.tjx[l],
+                                           ch.tjy[l], ch.tjz[l], ch.state[l]};
+        }
         if (ch.state[l] != kLaneLoaded) {
           if (ch.state[l] == kLaneBreaksNow)
             book_break(m, c.stiffness(b, k, b.rest_length[k]), beam_deformation(p, b, k), k,
@@ -218,10 +235,32 @@ BeamPassTotals beam_pass_impl(Model& m, const Adjacency& adj, bool allow_fractur
     const std::uint32_t* const in_ids = adj.incoming.data();
     const std::uint32_t* const j_of = bj;
     std::uint32_t* const tg = tags;
+    const std::uint32_t* const i_of = bi;
+    const std::size_t own0 = m.owned_begin(), owned = m.owned_end() - m.owned_begin();
     BeamChunk ch;
     BeamChunkDamping dm;
     for (std::uint32_t a0 = x0; a0 < x1; a0 += kBeamChunk) {
       const int count = static_cast<int>(std::min<std::uint32_t>(kBeamChunk, x1 - a0));
+      if constexpr (kHandOver) {
+        // Owners all here: phase 1 handed over their numbers (the ones a second evaluation
+        // would give), applied in the same order.
+        bool all_owned = true;
+        for (int l = 0; l < count; ++l)
+          all_owned &= std::size_t{i_of[in_ids[a0 + l]]} - own0 < owned;
+        if (all_owned) {
+          for (int l = 0; l < count; ++l) {
+            const CrossingLoads& h = handed[a0 + l];
+            const std::uint32_t j = j_of[in_ids[a0 + l]];
+            if (h.state != kLaneLoaded) {
+              tg[j] |= tag::lost_beam;
+              continue;
+            }
+            a.fx[j] -= h.fx; a.fy[j] -= h.fy; a.fz[j] -= h.fz;
+            a.tx[j] += h.tx; a.ty[j] += h.ty; a.tz[j] += h.tz;
+          }
+          continue;
+        }
+      }
       chunk_loads<kDamped>(incoming_in, in_ids + a0, 0, count, ch, dm);
       for (int l = 0; l < count; ++l) {
         const std::uint32_t j = j_of[in_ids[a0 + l]];
@@ -246,7 +285,10 @@ BeamPassTotals beam_pass_impl(Model& m, const Adjacency& adj, bool allow_fractur
 }  // namespace
 
 BeamPassTotals beam_pass(Model& m, const Adjacency& adj, bool allow_fracture,
-                         double contact_stiffness_N_m, BondDampingSums* damping) {
+                         double contact_stiffness_N_m, BondDampingSums* damping,
+                         BeamPassScratch* scratch) {
+  BeamPassScratch local;
+  BeamPassScratch& buffers = scratch ? *scratch : local;
   if (m.material.bond_damping_per_s > 0) {
     BondDampingSums scratch;
     if (!damping) {
@@ -255,9 +297,9 @@ BeamPassTotals beam_pass(Model& m, const Adjacency& adj, bool allow_fracture,
     } else if (damping->fx.size() != m.particles.size()) {
       damping->resize(m.particles.size());
     }
-    return beam_pass_impl<true>(m, adj, allow_fracture, contact_stiffness_N_m, damping);
+    return beam_pass_impl<true>(m, adj, allow_fracture, contact_stiffness_N_m, damping, buffers);
   }
-  return beam_pass_impl<false>(m, adj, allow_fracture, contact_stiffness_N_m, nullptr);
+  return beam_pass_impl<false>(m, adj, allow_fracture, contact_stiffness_N_m, nullptr, buffers);
 }
 
 BeamPassStats compute_beam_pass(Model& m, BeamResults& out, bool allow_fracture,

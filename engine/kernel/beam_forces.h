@@ -142,6 +142,19 @@ struct BeamPassStats {
 
 struct BondDampingSums;
 
+/// What the owner's phase of the beam pass hands to the j end's block for one crossing beam
+/// (Adjacency::crossing_slot): the loads on j and the lane state, so the j side applies the
+/// owner's very numbers instead of computing the beam a second time.
+struct CrossingLoads {
+  double fx, fy, fz;  ///< force on end i (j gets −f)
+  double tx, ty, tz;  ///< torque on end j
+  std::int32_t state;  ///< BeamLaneState
+};
+/// Buffers the beam pass reuses from step to step (one per simulation).
+struct BeamPassScratch {
+  std::vector<CrossingLoads> crossing;  ///< one per Adjacency::incoming entry
+};
+
 /// BeamPassStats of a whole pass: each block's sums (one fixed order within the block) added
 /// exactly, so a pass whose blocks are spread over ranks adds up to the same bits. Converts to
 /// the rounded BeamPassStats.
@@ -173,8 +186,10 @@ struct BeamPassTotals {
 /// With bond damping (m.material.bond_damping_per_s > 0) the loads include each beam's
 /// dashpot at the particles' current velocities, and `damping`, when given, receives their
 /// per-particle sums (resized to the particle count); undamped, it is not touched.
+/// `scratch` holds the crossing beams' loads between the two phases (a local one when null).
 BeamPassTotals beam_pass(Model& m, const Adjacency& adj, bool allow_fracture,
-                         double contact_stiffness_N_m = 0, BondDampingSums* damping = nullptr);
+                         double contact_stiffness_N_m = 0, BondDampingSums* damping = nullptr,
+                         BeamPassScratch* scratch = nullptr);
 
 /// Reference form of the same pass (tests, verification): each intact beam's loads into `out`,
 /// one entry per beam (bond damping included), breaking beams as beam_pass does. Broken beams

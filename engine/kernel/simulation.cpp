@@ -37,7 +37,8 @@ void Simulation::add_load(std::unique_ptr<Load> load) { loads_.push_back(std::mo
 void Simulation::compute_forces() {
   const BeamPassTotals s =
       beam_pass(model_, adj_, settings_.fracture && started_,
-                settings_.contacts ? contacts_.parameters().stiffness_N_m : 0.0, &bond_damping_);
+                settings_.contacts ? contacts_.parameters().stiffness_N_m : 0.0, &bond_damping_,
+                &beam_scratch_);
   if (exchange_) exchange_->refresh_ghost_tags(model_);
   contact_onset_J_ += s.contact_onset_J;
   broken_total_ += s.newly_broken;

@@ -148,6 +148,7 @@ class Simulation {
   ExactSum damping_dissipated_J_;
   /// Bond damping loads of the last force evaluation (empty when the material has none).
   BondDampingSums bond_damping_;
+  BeamPassScratch beam_scratch_;  // the beam pass's buffers, kept between steps
   ExactSum bond_damping_dissipated_J_;
   /// Broken beams: their elastic energy, and the power of their loads at the break (booked as
   /// ½Δt·P, see BeamPassStats::broken_power_W).

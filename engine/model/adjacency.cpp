@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <cassert>
 
 #include "engine/model/model.h"
@@ -35,9 +36,24 @@ void Adjacency::build(std::size_t n_particles, const BeamStore& beams, std::size
   incoming.resize(incoming_offset[n_blocks]);
   incoming.shrink_to_fit();
   std::vector<std::uint32_t> next(incoming_offset.begin(), incoming_offset.end() - 1);
+  constexpr std::uint32_t kNotCrossing = UINT32_MAX;
+  std::vector<std::uint32_t> slot_of(nb, kNotCrossing);
   for (std::size_t b = 0; b < nb; ++b)
-    if (beams.i[b] / block != beams.j[b] / block)
-      incoming[next[beams.j[b] / block]++] = static_cast<std::uint32_t>(b);
+    if (beams.i[b] / block != beams.j[b] / block) {
+      slot_of[b] = next[beams.j[b] / block]++;
+      incoming[slot_of[b]] = static_cast<std::uint32_t>(b);
+    }
+  // The owners' view: walk each block's owned beams in owner order.
+  crossing_offset.assign(n_blocks + 1, 0u);
+  crossing_slot.resize(incoming.size());
+  crossing_slot.shrink_to_fit();
+  std::uint32_t w = 0;
+  for (std::size_t c = 0; c < n_blocks; ++c) {
+    const std::size_t q1 = std::min(n_particles, (c + 1) * block);
+    for (std::uint32_t a = first[c * block]; a < first[q1]; ++a)
+      if (const std::uint32_t s = slot_of[owned_beam(a)]; s != kNotCrossing) crossing_slot[w++] = s;
+    crossing_offset[c + 1] = w;
+  }
 }
 
 bool Adjacency::bonded(const BeamStore& beams, std::uint32_t a, std::uint32_t b) const {
@@ -55,7 +71,8 @@ bool Adjacency::bonded(const BeamStore& beams, std::uint32_t a, std::uint32_t b)
 
 std::size_t Adjacency::bytes() const {
   return sizeof(std::uint32_t) *
-         (first.capacity() + order.capacity() + incoming_offset.capacity() + incoming.capacity());
+         (first.capacity() + order.capacity() + incoming_offset.capacity() + incoming.capacity() +
+          crossing_offset.capacity() + crossing_slot.capacity());
 }
 
 }  // namespace brisance

@@ -63,6 +63,11 @@ struct Adjacency {
   std::vector<std::uint32_t> order;
   std::vector<std::uint32_t> incoming_offset;  ///< size blocks+1, into `incoming`
   std::vector<std::uint32_t> incoming;         ///< per block: beams with j inside, i outside
+  /// The same crossing beams seen from their owners: per block (offsets, size blocks+1), its
+  /// particles' owned beams whose j lies in another block, in owner order, as their index in
+  /// `incoming`. Lets the owner's pass hand each crossing beam's loads to the j end's block.
+  std::vector<std::uint32_t> crossing_offset;
+  std::vector<std::uint32_t> crossing_slot;
 
   void build(std::size_t n_particles, const BeamStore& beams,
              std::size_t block_particles = kDefaultBlock);
@@ -73,8 +78,9 @@ struct Adjacency {
   bool bonded(const BeamStore& beams, std::uint32_t a, std::uint32_t b) const;
   /// Bytes held (for the benchmarks' bytes per particle and the memory estimate).
   std::size_t bytes() const;
-  /// Upper bound of bytes per beam and per particle of a sorted store (each beam incoming once).
-  static constexpr std::size_t max_bytes_per_beam() { return sizeof(std::uint32_t); }
+  /// Upper bound of bytes per beam and per particle of a sorted store (each beam incoming and
+  /// crossing once).
+  static constexpr std::size_t max_bytes_per_beam() { return 2 * sizeof(std::uint32_t); }
   static constexpr std::size_t bytes_per_particle() { return sizeof(std::uint32_t); }
 };
 
