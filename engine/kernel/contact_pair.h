@@ -19,6 +19,16 @@ struct PairLoad {
   bool touching = false;
 };
 
+/// True when pair_load(p, c, i, j) surely finds i and j apart, decided without its square root
+/// or its set-up, for the many list entries (two thirds in a fracturing run) that are near but
+/// not touching. (dx, dy, dz) is p[j] − p[i] and r_sum r_i + r_j, computed as pair_load does.
+/// Exact: rounding makes fl(r_sum²)·(1 + 1e-12) larger than the true r_sum², so d² above it
+/// means √d² > r_sum, hence fl(√d²) >= r_sum (r_sum is a double, rounding is monotone) and
+/// pair_load's overlap r_sum − dist is <= 0. Pairs closer than that take the full evaluation.
+inline bool surely_apart(double dx, double dy, double dz, double r_sum) {
+  return dx * dx + dy * dy + dz * dz > r_sum * r_sum * (1.0 + 1e-12);
+}
+
 /// Load of the pair (i, j) on i; `touching` is false (and the load zero) when they do not overlap.
 inline PairLoad pair_load(const ParticleStore& p, const ContactParameters& c, std::uint32_t i,
                           std::uint32_t j) {

@@ -255,6 +255,8 @@ ContactStepStats Contacts::add_forces(Model& m, const Adjacency& adj, bool beams
   if (needs_rebuild(p, beams_broke)) rebuild(m, adj);
   if (!bonds_current(m.beams)) refresh_bonds(m, adj);
   for (auto* v : {&dfx_, &dfy_, &dfz_, &dtx_, &dty_, &dtz_}) v->resize(members_.size());
+  const double *const px = p.px.data(), *const py = p.py.data(), *const pz = p.pz.data(),
+               *const rad = p.radius.data();
   ContactStepStats s = blocked_reduce<ContactStepStats>(members_.size(), [&](std::size_t m0,
                                                                              std::size_t m1) {
     ContactStepStats block;
@@ -262,11 +264,13 @@ ContactStepStats Contacts::add_forces(Model& m, const Adjacency& adj, bool beams
       const std::uint32_t i = members_[mi];
       Vec3 f, t, fd, td;
       const std::uint32_t* const nb = neighbours(mi);
+      const double xi = px[i], yi = py[i], zi = pz[i], ri = rad[i];
       double power = 0;
       for (std::uint32_t s = nbr_offset_[mi]; s < nbr_offset_[mi + 1]; ++s) {
         const std::uint32_t j = nb[s - nbr_offset_[mi]];
-        // A bonded pair adds nothing, so testing the bond first skips its force evaluation
-        // without changing any sum.
+        // A pair apart or bonded adds nothing, so testing that first skips its force
+        // evaluation without changing any sum.
+        if (surely_apart(px[j] - xi, py[j] - yi, pz[j] - zi, ri + rad[j])) continue;
         if (bonded_now(m, adj, s, i, j, true)) continue;
         const PairLoad l = pair_load(p, params_, i, j);
         if (!l.touching) continue;
@@ -307,6 +311,7 @@ ExactSum Contacts::dissipative_load_rate_sum(const Model& m) const {
 
 ExactSum Contacts::elastic_energy_sum(const Model& m, const Adjacency& adj) const {
   const std::size_t nm = members_.size();
+  const ParticleStore& p = m.particles;
   // Called between steps, possibly right after a compaction renumbered the beams.
   const bool current = bonds_current(m.beams);
   return blocked_reduce<ExactSum>(nm, [&](std::size_t m0, std::size_t m1) {
@@ -317,6 +322,9 @@ ExactSum Contacts::elastic_energy_sum(const Model& m, const Adjacency& adj) cons
       double e = 0;
       for (std::uint32_t s = nbr_offset_[mi]; s < nbr_offset_[mi + 1]; ++s) {
         const std::uint32_t j = nb[s - nbr_offset_[mi]];
+        if (surely_apart(p.px[j] - p.px[i], p.py[j] - p.py[i], p.pz[j] - p.pz[i],
+                         p.radius[i] + p.radius[j]))
+          continue;
         if (bonded_now(m, adj, s, i, j, current)) continue;
         const PairLoad l = pair_load(m.particles, params_, i, j);
         if (l.touching) e += l.energy_J;
