@@ -18,6 +18,11 @@ class ContactGrid {
   /// side >= `cell_size_m`. The per-member cell indices and the copies run in parallel blocks.
   void build(const ParticleStore& p, const std::vector<std::uint32_t>& members, const double lo[3],
              const double hi[3], double cell_size_m);
+  /// The same with member m at (x[m], y[m], z[m]) instead of its current position (the contact
+  /// lists' reference positions).
+  void build(const ParticleStore& p, const std::vector<std::uint32_t>& members, const double* x,
+             const double* y, const double* z, const double lo[3], const double hi[3],
+             double cell_size_m);
 
   /// Calls f(s0, s1) for the ranges of cell-ordered slots in the (up to) nine rows of three cells
   /// around (x, y, z), in ascending cell order.
@@ -46,10 +51,14 @@ class ContactGrid {
   std::size_t cell_count() const { return start_.empty() ? 0 : start_.size() - 1; }
 
  private:
+  template <class Position>
+  void build_at(const ParticleStore& p, const std::vector<std::uint32_t>& members,
+                Position&& position, const double lo[3], const double hi[3], double cell_size_m);
   CellGeometry geom_;
   std::vector<std::uint32_t> start_;    ///< exclusive scan of counts, size cells+1
   std::vector<std::uint32_t> cell_of_;  ///< scratch: cell of each member
   std::vector<std::uint32_t> fill_;     ///< scratch: next free slot of each cell
+  std::vector<std::uint32_t> member_;   ///< scratch: member index of each slot
   std::vector<std::uint32_t> id_;
   std::vector<double> x_, y_, z_, r_;
 };

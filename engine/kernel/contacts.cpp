@@ -116,9 +116,8 @@ bool ends_ordered(const BeamStore& b) {
 }
 }  // namespace
 
-bool Contacts::needs_rebuild(const ParticleStore& p, bool beams_broke) const {
+bool Contacts::needs_rebuild(const ParticleStore& p) const {
   if (tagged_at_build_ == SIZE_MAX) return true;
-  if (beams_broke && count_candidates(p) != tagged_at_build_) return true;
   const double lim2 = 0.25 * skin_m_ * skin_m_;
   return blocked_reduce<AnyFlag>(members_.size(), [&](std::size_t m0, std::size_t m1) {
            AnyFlag moved;
@@ -170,17 +169,13 @@ void Contacts::rebuild(const Model& model, const Adjacency& adj) {
       },
       kTagBlock);
   grid_.build(p, members_, box.lo, box.hi, 2 * box.r_max + skin_m_);
+  index_members(n);
 
-  // Neighbour lists: each block of members searches into its own buffer, each member's
-  // neighbours in ascending cell order (the grid's rows); the per-member counts are then scanned
-  // in member order, so the CSR is the same for any thread count.
+  // Neighbour lists: each block of members searches into its own buffer; the per-member counts
+  // are then scanned in member order, so the CSR is the same for any thread count.
   const std::size_t n_search_blocks = (nm + kSearchBlock - 1) / kSearchBlock;
   block_nbr_.resize(n_search_blocks);
   nbr_offset_.assign(nm + 1, 0);
-  const std::uint32_t* const gid = grid_.id();
-  const double *const gx = grid_.x(), *const gy = grid_.y(), *const gz = grid_.z(),
-               *const gr = grid_.r();
-  const double skin = skin_m_;
   for_blocks(
       nm,
       [&](std::size_t m0, std::size_t m1) {
@@ -190,19 +185,8 @@ void Contacts::rebuild(const Model& model, const Adjacency& adj) {
           const std::uint32_t i = members_[m];
           // A ghost member is only a partner here; its own rank computes its contacts.
           if (!model.owns(i)) continue;
-          const double xi = p.px[i], yi = p.py[i], zi = p.pz[i], ri = p.radius[i];
           const std::size_t before = out.size();
-          grid_.for_each_row_near(xi, yi, zi, [&](std::uint32_t s0, std::uint32_t s1) {
-            for (std::uint32_t s = s0; s < s1; ++s) {
-              const double dx = gx[s] - xi, dy = gy[s] - yi, dz = gz[s] - zi;
-              const double cut = ri + gr[s] + skin;
-              if (dx * dx + dy * dy + dz * dz < cut * cut && gid[s] != i) out.push_back(gid[s]);
-            }
-          });
-          // Ascending partner id: the list, and so every contact sum, does not depend on the
-          // grid's origin, extent or cell size, nor on when the list was built (ghost and owned
-          // ids keep the global order, so this is the same order on every rank).
-          std::sort(out.begin() + before, out.end());
+          search(i, ref_x_[m], ref_y_[m], ref_z_[m], p.radius[i], out);
           nbr_offset_[m + 1] = static_cast<std::uint32_t>(out.size() - before);
         }
       },
@@ -216,6 +200,197 @@ void Contacts::rebuild(const Model& model, const Adjacency& adj) {
       [&](std::size_t m0, std::size_t m1) { resolve_bonds(model, adj, m0, m1, ordered); },
       kSearchBlock);
   bonds_beam_count_ = model.beams.size();
+}
+
+void Contacts::search(std::uint32_t i, double x, double y, double z, double r,
+                      std::vector<std::uint32_t>& out) const {
+  const std::size_t before = out.size();
+  const std::uint32_t* const gid = grid_.id();
+  const double *const gx = grid_.x(), *const gy = grid_.y(), *const gz = grid_.z(),
+               *const gr = grid_.r();
+  const double skin = skin_m_;
+  grid_.for_each_row_near(x, y, z, [&](std::uint32_t s0, std::uint32_t s1) {
+    for (std::uint32_t s = s0; s < s1; ++s) {
+      const double dx = gx[s] - x, dy = gy[s] - y, dz = gz[s] - z;
+      const double cut = r + gr[s] + skin;
+      if (dx * dx + dy * dy + dz * dz < cut * cut && gid[s] != i) out.push_back(gid[s]);
+    }
+  });
+  // Ascending partner id: the list, and so every contact sum, does not depend on the grid's
+  // origin, extent or cell size, nor on when the list was built or a partner inserted (ghost
+  // and owned ids keep the global order, so this is the same order on every rank).
+  std::sort(out.begin() + static_cast<std::ptrdiff_t>(before), out.end());
+}
+
+void Contacts::index_members(std::size_t n) {
+  member_of_.assign(n, kNotMember);
+  for_blocks(members_.size(), [&](std::size_t m0, std::size_t m1) {
+    for (std::size_t m = m0; m < m1; ++m) member_of_[members_[m]] = static_cast<std::uint32_t>(m);
+  });
+}
+
+std::vector<std::uint32_t> Contacts::new_candidates(const ParticleStore& p, bool& ok) {
+  const std::size_t n = p.size();
+  if (member_of_.size() != n) index_members(n);  // after a restore
+  struct Found {
+    std::vector<std::uint32_t> ids;
+    bool lost = false;  // a member that is no candidate any more
+    Found& operator+=(const Found& o) {
+      ids.insert(ids.end(), o.ids.begin(), o.ids.end());
+      lost = lost || o.lost;
+      return *this;
+    }
+  };
+  Found f = blocked_reduce<Found>(
+      n,
+      [&](std::size_t i0, std::size_t i1) {
+        Found b;
+        for (std::size_t i = i0; i < i1; ++i) {
+          const bool tagged = (p.tag[i] & tag::contact_candidate) != 0;
+          const bool member = member_of_[i] != kNotMember;
+          if (tagged && !member) b.ids.push_back(static_cast<std::uint32_t>(i));
+          b.lost = b.lost || (member && !tagged);
+        }
+        return b;
+      },
+      kTagBlock);
+  ok = !f.lost;
+  return std::move(f.ids);
+}
+
+void Contacts::bin_members(const ParticleStore& p) {
+  const std::size_t nm = members_.size();
+  const MemberBounds box = blocked_reduce<MemberBounds>(nm, [&](std::size_t m0, std::size_t m1) {
+    MemberBounds bb;
+    for (std::size_t m = m0; m < m1; ++m) {
+      const double c[3] = {ref_x_[m], ref_y_[m], ref_z_[m]};
+      bb.add(c, p.radius[members_[m]]);
+    }
+    return bb;
+  });
+  grid_.build(p, members_, ref_x_.data(), ref_y_.data(), ref_z_.data(), box.lo, box.hi,
+              2 * box.r_max + skin_m_);
+}
+
+void Contacts::insert(const Model& model, const Adjacency& adj,
+                      const std::vector<std::uint32_t>& fresh) {
+  const ParticleStore& p = model.particles;
+  ++insertions_;
+  const std::size_t nm0 = members_.size(), k = fresh.size(), nm1 = nm0 + k;
+  // The new members, at their current positions (their references from now on).
+  members_.insert(members_.end(), fresh.begin(), fresh.end());
+  for (auto* v : {&ref_x_, &ref_y_, &ref_z_}) v->resize(nm1);
+  for (std::size_t m = nm0; m < nm1; ++m) {
+    const std::uint32_t i = members_[m];
+    ref_x_[m] = p.px[i]; ref_y_[m] = p.py[i]; ref_z_[m] = p.pz[i];
+    member_of_[i] = static_cast<std::uint32_t>(m);
+  }
+  tagged_at_build_ = nm1;
+  bin_members(p);
+
+  // Each new member's neighbours among all members (the pair criterion is symmetric, so the
+  // new ones find each other), and the older owned members it reaches, which list it in turn.
+  const std::size_t n_fresh_blocks = (k + kSearchBlock - 1) / kSearchBlock;
+  std::vector<std::vector<std::uint32_t>> fresh_nbr(n_fresh_blocks);
+  std::vector<std::vector<std::uint64_t>> reached(n_fresh_blocks);  // older member << 32 | new id
+  std::vector<std::uint32_t> fresh_count(k + 1, 0);
+  for_blocks(
+      k,
+      [&](std::size_t t0, std::size_t t1) {
+        std::vector<std::uint32_t>& out = fresh_nbr[t0 / kSearchBlock];
+        std::vector<std::uint64_t>& back = reached[t0 / kSearchBlock];
+        for (std::size_t t = t0; t < t1; ++t) {
+          const std::uint32_t c = fresh[t];
+          const std::size_t before = out.size();
+          search(c, ref_x_[nm0 + t], ref_y_[nm0 + t], ref_z_[nm0 + t], p.radius[c], out);
+          for (std::size_t e = before; e < out.size(); ++e) {
+            const std::uint32_t mj = member_of_[out[e]];
+            if (mj < nm0 && model.owns(out[e])) back.push_back(std::uint64_t{mj} << 32 | c);
+          }
+          if (!model.owns(c)) out.resize(before);  // a ghost is only a partner
+          fresh_count[t + 1] = static_cast<std::uint32_t>(out.size() - before);
+        }
+      },
+      kSearchBlock);
+  std::vector<std::uint64_t> back;
+  for (const auto& r : reached) back.insert(back.end(), r.begin(), r.end());
+  std::sort(back.begin(), back.end());
+  for (std::size_t t = 0; t < k; ++t) fresh_count[t + 1] += fresh_count[t];
+
+  // The new layout: every member's count, scanned in member order; where each older member's
+  // gained entries start in `back`.
+  std::vector<std::uint32_t> old_offset(nm1 + 1);
+  old_offset.swap(nbr_offset_);
+  std::vector<std::uint32_t> gained_at(nm0 + 1);
+  std::size_t x = 0;
+  for (std::size_t m = 0; m < nm0; ++m) {
+    gained_at[m] = static_cast<std::uint32_t>(x);
+    while (x < back.size() && (back[x] >> 32) == m) ++x;
+    nbr_offset_[m + 1] = nbr_offset_[m] + (old_offset[m + 1] - old_offset[m]) +
+                         static_cast<std::uint32_t>(x - gained_at[m]);
+  }
+  gained_at[nm0] = static_cast<std::uint32_t>(x);
+  for (std::size_t t = 0; t < k; ++t)
+    nbr_offset_[nm0 + t + 1] = nbr_offset_[nm0 + t] + (fresh_count[t + 1] - fresh_count[t]);
+
+  // Each block whose members gained entries, or that holds new members, is laid out again:
+  // older entries merged with the gained ones by id (both ascending, never the same id), new
+  // members' lists copied; the bonds of new entries looked up, the others carried over.
+  std::vector<std::uint32_t> old_bond(nbr_offset_[nm1]);
+  old_bond.swap(bond_);
+  const bool ordered = beam_ends_ordered_;
+  block_nbr_.resize((nm1 + kSearchBlock - 1) / kSearchBlock);
+  for_blocks(
+      nm1,
+      [&](std::size_t m0, std::size_t m1) {
+        const std::size_t b = m0 / kSearchBlock;
+        const std::size_t old_end = std::min(m1, nm0);
+        const bool changed = m1 > nm0 || gained_at[old_end] != gained_at[m0];
+        if (!changed) {
+          std::copy(old_bond.begin() + old_offset[m0], old_bond.begin() + old_offset[m1],
+                    bond_.begin() + nbr_offset_[m0]);
+          return;
+        }
+        const BondView v(model.beams, adj);
+        std::vector<std::uint32_t> out(nbr_offset_[m1] - nbr_offset_[m0]);
+        const std::uint32_t* const old_nbr = block_nbr_[b].data();
+        for (std::size_t m = m0; m < m1; ++m) {
+          const std::size_t w0 = nbr_offset_[m] - nbr_offset_[m0];
+          std::uint32_t* const ids = out.data() + w0;
+          std::uint32_t* const bond = bond_.data() + nbr_offset_[m];
+          const std::uint32_t i = members_[m];
+          if (m >= nm0) {
+            const std::size_t t = m - nm0;
+            const std::uint32_t* const src =
+                fresh_nbr[t / kSearchBlock].data() +
+                (fresh_count[t] - fresh_count[t / kSearchBlock * kSearchBlock]);
+            for (std::uint32_t e = 0, ne = fresh_count[t + 1] - fresh_count[t]; e < ne; ++e) {
+              ids[e] = src[e];
+              bond[e] = joining_beam(v, i, src[e], ordered, kNoBond, kManyBonds);
+            }
+            continue;
+          }
+          const std::uint32_t* a = old_nbr + (old_offset[m] - old_offset[m0]);
+          const std::uint32_t* const a_end = a + (old_offset[m + 1] - old_offset[m]);
+          const std::uint32_t* a_bond = old_bond.data() + old_offset[m];
+          std::size_t g = gained_at[m];
+          const std::size_t g_end = gained_at[m + 1];
+          std::size_t w = 0;
+          while (a < a_end || g < g_end) {
+            const std::uint32_t gid = g < g_end ? static_cast<std::uint32_t>(back[g]) : UINT32_MAX;
+            if (a < a_end && *a < gid) {
+              ids[w] = *a++;
+              bond[w++] = *a_bond++;
+            } else {
+              ids[w] = gid;
+              bond[w++] = joining_beam(v, i, gid, ordered, kNoBond, kManyBonds);
+              ++g;
+            }
+          }
+        }
+        block_nbr_[b] = std::move(out);
+      },
+      kSearchBlock);
 }
 
 void Contacts::resolve_bonds(const Model& model, const Adjacency& adj, std::size_t m0,
@@ -252,7 +427,19 @@ bool Contacts::bonded_now(const Model& m, const Adjacency& adj, std::size_t entr
 
 ContactStepStats Contacts::add_forces(Model& m, const Adjacency& adj, bool beams_broke) {
   ParticleStore& p = m.particles;
-  if (needs_rebuild(p, beams_broke)) rebuild(m, adj);
+  if (needs_rebuild(p)) {
+    rebuild(m, adj);
+  } else if (beams_broke && count_candidates(p) != tagged_at_build_) {
+    bool ok = true;
+    const std::vector<std::uint32_t> fresh = new_candidates(p, ok);
+    if (!ok) {
+      rebuild(m, adj);
+    } else if (!fresh.empty()) {
+      // The new entries' bonds are looked up in the store as it is now.
+      if (!bonds_current(m.beams)) refresh_bonds(m, adj);
+      insert(m, adj, fresh);
+    }
+  }
   if (!bonds_current(m.beams)) refresh_bonds(m, adj);
   for (auto* v : {&dfx_, &dfy_, &dfz_, &dtx_, &dty_, &dtz_}) v->resize(members_.size());
   const double *const px = p.px.data(), *const py = p.py.data(), *const pz = p.pz.data(),
@@ -288,7 +475,7 @@ ContactStepStats Contacts::add_forces(Model& m, const Adjacency& adj, bool beams
       dtx_[mi] = td.x; dty_[mi] = td.y; dtz_[mi] = td.z;
     }
     return block;
-  });
+  }, kSearchBlock);
   // Each pair was visited from both sides.
   s.dissipated_power_W = 0.5 * s.power_sum_W.value();
   s.active_pairs /= 2;
@@ -306,7 +493,7 @@ ExactSum Contacts::dissipative_load_rate_sum(const Model& m) const {
            p.inv_inertia[i] * (dtx_[mi] * p.tx[i] + dty_[mi] * p.ty[i] + dtz_[mi] * p.tz[i]);
     }
     return q;
-  });
+  }, kSearchBlock);
 }
 
 ExactSum Contacts::elastic_energy_sum(const Model& m, const Adjacency& adj) const {
@@ -332,7 +519,7 @@ ExactSum Contacts::elastic_energy_sum(const Model& m, const Adjacency& adj) cons
       sum += e;
     }
     return sum;
-  });
+  }, kSearchBlock);
 }
 
 double Contacts::elastic_energy(const Model& m, const Adjacency& adj) const {

@@ -7,7 +7,7 @@
 //
 // Every part of a step runs in fixed blocks (engine/kernel/parallel.h), so the neighbour lists,
 // their order and every sum are the same for any thread count. Each list entry remembers the beam
-// that joined the pair when the list was built: beams only ever break, so a pair unbonded then
+// that joined the pair when the entry was made: beams only ever break, so a pair unbonded then
 // stays unbonded, and a bonded one is tested with one load of that beam's `intact` flag instead
 // of a walk over both particles' beams; bonded pairs skip the force evaluation altogether.
 #include <cstdint>
@@ -47,10 +47,12 @@ class Contacts {
   Contacts(const ContactParameters& params, double skin_m) : params_(params), skin_m_(skin_m) {}
 
   /// Adds contact forces and torques to the owned particles' accumulators (m.owned; every
-  /// candidate of the store, owned or ghost, is a partner). Rebuilds the candidate
-  /// list and Verlet neighbour list when the candidate set changed or a candidate moved more
-  /// than half the skin. Candidates are only ever added when beams break, so the count of
-  /// tagged particles is redone only when `beams_broke` says this step broke some.
+  /// candidate of the store, owned or ghost, is a partner). Rebuilds the candidate list and
+  /// Verlet neighbour lists when a candidate moved more than half the skin from where the lists
+  /// last placed it; candidates that appeared since (beams broke) are inserted instead: only
+  /// the space around them is searched, and they join the lists of the members they reach.
+  /// Candidates are only ever added when beams break, so the count of tagged particles is redone
+  /// only when `beams_broke` says this step broke some.
   ContactStepStats add_forces(Model& m, const Adjacency& adj, bool beams_broke = true);
 
   /// Elastic energy in the current overlaps, J.
@@ -72,6 +74,7 @@ class Contacts {
   /// Forgets the lists (the particle ids they hold are stale): the next add_forces rebuilds.
   void reset() {
     tagged_at_build_ = SIZE_MAX;
+    member_of_.clear();
     bonds_beam_count_ = SIZE_MAX;
     members_.clear();
     nbr_offset_.assign(1, 0);
@@ -79,10 +82,17 @@ class Contacts {
     for (auto* v : {&dfx_, &dfy_, &dfz_, &dtx_, &dty_, &dtz_}) v->clear();
   }
 
-  /// What survives between steps and decides later steps' bits: the candidate list, its
-  /// reference positions and neighbour lists with their joining beams (the summation order of
-  /// every contact force), and the counters that decide the next rebuild. The grid and the
-  /// per-step buffers are rebuilt from these.
+  /// Members per block of the neighbour search, of its buffers (ListState::block_nbr holds
+  /// this many members' entries each) and of the force pass.
+  static constexpr std::size_t kSearchBlock = 512;
+
+  /// What survives between steps and decides later steps' bits: the candidate list (ascending
+  /// particle id from the last full build, then the inserted candidates in the order they
+  /// came), each member's reference position (where the build or its insertion found it) and
+  /// neighbour list with the joining beams, and the counters that decide the next rebuild. The
+  /// grid, the member index and the per-step buffers are rebuilt from these. (The contact
+  /// forces do not depend on this state's history: every touching pair is listed, and each
+  /// member sums its partners in ascending id.)
   struct ListState {
     std::vector<std::uint32_t> members;
     std::vector<double> ref_x, ref_y, ref_z;
@@ -105,14 +115,14 @@ class Contacts {
 
   std::size_t candidates() const { return members_.size(); }
   const ContactParameters& parameters() const { return params_; }
+  /// Full builds of the lists, and insertions of new candidates into them.
   std::uint64_t rebuilds() const { return rebuilds_; }
+  std::uint64_t insertions() const { return insertions_; }
 
  private:
   /// f(state field, member) for every ListState field and the member it mirrors.
   template <class State, class Self, class F>
   static void pair_fields(State& s, Self& c, F&& f);
-  /// Members per block of the neighbour search (and of its buffers).
-  static constexpr std::size_t kSearchBlock = 512;
   /// Entry marks in bond_: no intact beam joined the pair at the build, or more than one did.
   static constexpr std::uint32_t kNoBond = UINT32_MAX, kManyBonds = UINT32_MAX - 1;
 
@@ -121,8 +131,22 @@ class Contacts {
     const std::size_t b = m / kSearchBlock;
     return block_nbr_[b].data() + (nbr_offset_[m] - nbr_offset_[b * kSearchBlock]);
   }
-  bool needs_rebuild(const ParticleStore& p, bool beams_broke) const;
+  /// Never built, or a member moved more than half the skin from its reference position.
+  bool needs_rebuild(const ParticleStore& p) const;
   void rebuild(const Model& m, const Adjacency& adj);
+  /// Tagged particles that are not members yet, ascending; empty when a member lost its tag
+  /// (the lists then need a full build: `ok` false).
+  std::vector<std::uint32_t> new_candidates(const ParticleStore& p, bool& ok);
+  /// Adds `fresh` (ascending ids, not members) to the lists at their current positions.
+  void insert(const Model& m, const Adjacency& adj, const std::vector<std::uint32_t>& fresh);
+  /// Bins every member at its reference position.
+  void bin_members(const ParticleStore& p);
+  /// Appends to `out` the members within r_i + r_j + skin of reference position (x, y, z) of
+  /// particle i (radius r), i itself excluded, in ascending id.
+  void search(std::uint32_t i, double x, double y, double z, double r,
+              std::vector<std::uint32_t>& out) const;
+  /// member_of_ for the current members, sized for n particles.
+  void index_members(std::size_t n);
   /// Beam ids in bond_ refer to the store as it was; compaction renumbers the beams (and only
   /// it shrinks the store), so the ids are looked up again when the size moved.
   bool bonds_current(const BeamStore& b) const { return bonds_beam_count_ == b.size(); }
@@ -149,7 +173,10 @@ class Contacts {
   bool beam_ends_ordered_ = false;  ///< every beam has i < j (checked when the store changed)
   ContactGrid grid_;
   std::vector<std::uint32_t> block_count_;             ///< scratch: candidates per block
-  std::uint64_t rebuilds_ = 0;
+  /// Per particle: its index in members_, or kNotMember (empty: not made yet).
+  std::vector<std::uint32_t> member_of_;
+  static constexpr std::uint32_t kNotMember = UINT32_MAX;
+  std::uint64_t rebuilds_ = 0, insertions_ = 0;
   std::size_t tagged_at_build_ = SIZE_MAX;
 };
 

@@ -37,6 +37,7 @@ void Contacts::restore_list_state(ListState s) {
   }
   if (!ok) throw InputError("checkpoint", "the contact lists in the checkpoint are inconsistent");
   pair_fields(s, *this, [](auto& from, auto& to) { to = std::move(from); });
+  member_of_.clear();  // made again from the members when needed
 }
 
 }  // namespace brisance

@@ -2,12 +2,15 @@
 // CellList, one member at a time, the bond looked up through the adjacency for every pair), on a
 // squeezed lattice with 30 % of its beams broken and random velocities, so that contacts carry
 // spring, dashpot and friction loads. Forces, torques, stats and energy must match bit for bit,
-// for 1 and 2 threads, also after more beams break without a rebuild and after compaction.
+// for 1 and 2 threads, also after more beams break without a rebuild and after compaction. And
+// lists that took new candidates by insertion against lists built afresh on a fracturing lattice.
 #include <gtest/gtest.h>
 #include <omp.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
+#include <map>
 #include <random>
 
 #include "engine/kernel/cell_list.h"
@@ -218,7 +221,7 @@ void compare_with_reference(int threads) {
 TEST(Contacts, MatchesReferenceOneThread) { compare_with_reference(1); }
 TEST(Contacts, MatchesReferenceTwoThreads) { compare_with_reference(2); }
 
-TEST(Contacts, RebuildsWhenCandidatesAppearOrMove) {
+TEST(Contacts, InsertsNewCandidatesAndRebuildsWhenOneMoved) {
   Model m = broken_block(0.1, 6);
   Adjacency adj;
   adj.build(m.particles.size(), m.beams);
@@ -227,23 +230,100 @@ TEST(Contacts, RebuildsWhenCandidatesAppearOrMove) {
   EXPECT_EQ(contacts.rebuilds(), 1u);
   contacts.add_forces(m, adj, true);
   EXPECT_EQ(contacts.rebuilds(), 1u);
-  // A new candidate, reported by the beam pass: rebuilt, and the candidate is a member.
+  // A new candidate, reported by the beam pass: inserted (no rebuild), and it is a member.
   std::uint32_t fresh = 0;
   while (m.particles.tag[fresh] & tag::contact_candidate) ++fresh;
   const std::size_t before = contacts.candidates();
   m.particles.tag[fresh] |= tag::lost_beam;
   contacts.add_forces(m, adj, false);  // no break this step: the count is not redone
-  EXPECT_EQ(contacts.rebuilds(), 1u);
+  EXPECT_EQ(contacts.insertions(), 0u);
   contacts.add_forces(m, adj, true);
-  EXPECT_EQ(contacts.rebuilds(), 2u);
+  EXPECT_EQ(contacts.rebuilds(), 1u);
+  EXPECT_EQ(contacts.insertions(), 1u);
   EXPECT_EQ(contacts.candidates(), before + 1);
   // A member that moved by more than half the skin.
   std::uint32_t member = 0;
   while (!(m.particles.tag[member] & tag::contact_candidate)) ++member;
   m.particles.px[member] += 0.6 * kSkin_m;
   contacts.add_forces(m, adj, false);
-  EXPECT_EQ(contacts.rebuilds(), 3u);
+  EXPECT_EQ(contacts.rebuilds(), 2u);
 }
+
+/// Each member's neighbours, by particle id, from the lists' saved state.
+std::map<std::uint32_t, std::vector<std::uint32_t>> neighbour_sets(const Contacts::ListState& s) {
+  std::map<std::uint32_t, std::vector<std::uint32_t>> out;
+  for (std::size_t m = 0; m < s.members.size(); ++m) {
+    const std::size_t b = m / Contacts::kSearchBlock;
+    const std::uint32_t* e =
+        s.block_nbr[b].data() + (s.nbr_offset[m] - s.nbr_offset[b * Contacts::kSearchBlock]);
+    out[s.members[m]].assign(e, e + (s.nbr_offset[m + 1] - s.nbr_offset[m]));
+  }
+  return out;
+}
+
+/// Breaks every intact beam with probability `fraction` and tags its ends, as the beam pass
+/// does; returns how many particles became candidates.
+std::size_t break_more(Model& m, double fraction, std::mt19937_64& rng) {
+  std::bernoulli_distribution broken(fraction);
+  ParticleStore& p = m.particles;
+  std::size_t fresh = 0;
+  for (std::size_t k = 0; k < m.beams.size(); ++k) {
+    if (!m.beams.intact[k] || !broken(rng)) continue;
+    m.beams.intact[k] = 0;
+    for (const std::uint32_t i : {m.beams.i[k], m.beams.j[k]}) {
+      fresh += !(p.tag[i] & tag::contact_candidate);
+      p.tag[i] |= tag::lost_beam;
+    }
+  }
+  return fresh;
+}
+
+/// A fracturing lattice: rounds of beams breaking (new candidates next to members, touching
+/// them), first in place, then with every particle moving by up to 0.14 of the skin per round
+/// (so never half the skin in all). The lists that only took insertions must give the forces,
+/// torques, power, pair count and energy of lists built afresh, bit for bit; in place, also
+/// the same neighbour sets.
+void compare_insertion_with_fresh_build(int threads) {
+  omp_set_num_threads(threads);
+  Model m = broken_block(0.02);
+  Adjacency adj;
+  adj.build(m.particles.size(), m.beams);
+  const ContactParameters c = parameters(m);
+  Contacts kept(c, kSkin_m);
+  kept.add_forces(m, adj, true);
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(-1, 1);
+  const double step_m = 0.14 * kSkin_m / std::sqrt(3.0);
+  for (int round = 0; round < 6; ++round) {
+    SCOPED_TRACE(round);
+    const bool moving = round >= 3;
+    if (moving) {
+      ParticleStore& p = m.particles;
+      for (std::size_t i = 0; i < p.size(); ++i) {
+        p.px[i] += step_m * u(rng); p.py[i] += step_m * u(rng); p.pz[i] += step_m * u(rng);
+      }
+    }
+    ASSERT_GT(break_more(m, 0.04, rng), 50u);
+    Model r = m;
+    clear_loads(m.particles);
+    clear_loads(r.particles);
+    const ContactStepStats sk = kept.add_forces(m, adj, true);
+    Contacts fresh(c, kSkin_m);
+    const ContactStepStats sf = fresh.add_forces(r, adj, true);
+    EXPECT_EQ(kept.rebuilds(), 1u);
+    EXPECT_EQ(kept.insertions(), static_cast<std::uint64_t>(round + 1));
+    EXPECT_EQ(kept.candidates(), fresh.candidates());
+    EXPECT_GT(sf.active_pairs, 100u);
+    expect_same(outcome(m.particles, sk, kept.elastic_energy(m, adj)),
+                outcome(r.particles, sf, fresh.elastic_energy(r, adj)), "kept and fresh lists");
+    if (!moving)
+      EXPECT_TRUE(neighbour_sets(kept.list_state()) == neighbour_sets(fresh.list_state()));
+  }
+  omp_set_num_threads(omp_get_num_procs());
+}
+
+TEST(Contacts, InsertionMatchesFreshBuildOneThread) { compare_insertion_with_fresh_build(1); }
+TEST(Contacts, InsertionMatchesFreshBuildTwoThreads) { compare_insertion_with_fresh_build(2); }
 
 TEST(Contacts, PairJoinedByTwoBeamsStaysBondedUntilBothBreak) {
   // Two overlapping particles (1 % overlap) joined twice: no contact while either beam holds.
