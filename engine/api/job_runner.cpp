@@ -139,7 +139,7 @@ class JobRunner {
 
  private:
   ReplicaOutcome run_replica(int rep);
-  bool save_checkpoint(int rep, const Model& model, const Simulation& sim, const RunOutcome& so_far,
+  bool save_checkpoint(int rep, const Model& model, const SimulationState& state, const RunOutcome& so_far,
                        std::uint64_t fingerprint, double dt_s, double replica_wall_s,
                        const std::optional<VtkSchedule>& vtk);
   void report_progress(const Simulation& s, int rep, std::uint64_t particles, double rep_wall_s,
@@ -210,14 +210,6 @@ JobRunner::JobRunner(const json& job, const RunControl& control, std::optional<C
   replicas_ = job["replicas"].get<int>();
   seed_ = job["seed"].get<std::uint64_t>();
   bands_ = bands_for_job(job);  // refuses bad radii before any run
-  if (split_ && split_->ranks() > 1) {
-    // Checkpoints hold one process's state; a split run would have to gather it (not yet).
-    if (checkpoint_every_s_ > 0 || checkpoint_every_wall_s_ > 0)
-      throw InputError(checkpoint_every_s_ > 0 ? "/run/checkpoint_every_us" : "/run/checkpoint_every_wall_s",
-                       "checkpoints need a run on one process; over " + std::to_string(split_->ranks()) +
-                           " MPI ranks set it to 0 (SIGTERM then stops the run without one)");
-    if (resume_) throw InputError("checkpoint", "a checkpoint is resumed on one process, not under mpirun");
-  }
   wall0_ = last_progress_ = clock_type::now();
 
   if (!resume_) {
@@ -249,7 +241,7 @@ JobRunner::JobRunner(const json& job, const RunControl& control, std::optional<C
                                    ": if the kernel changed in between, the bits differ from an uninterrupted run");
   resumes_.push_back({{"replica", first_replica_}, {"step", resume_->simulation.steps},
                       {"t_us", resume_->simulation.time_s * 1e6}, {"utc", utc_timestamp()},
-                      {"threads", threads_}, {"writer", writer}});
+                      {"threads", threads_}, {"ranks", split_ ? split_->ranks() : 1}, {"writer", writer}});
   last_checkpoint_ = st.at("checkpoint");
   if (!dir_.empty()) history_file_.emplace(dir_ / run_files::kHistory, history_);
   std::ostringstream m;
@@ -259,13 +251,13 @@ JobRunner::JobRunner(const json& job, const RunControl& control, std::optional<C
   event(EventLevel::info, m.str());
 }
 
-bool JobRunner::save_checkpoint(int rep, const Model& model, const Simulation& sim, const RunOutcome& so_far,
+bool JobRunner::save_checkpoint(int rep, const Model& model, const SimulationState& state, const RunOutcome& so_far,
                                 std::uint64_t fingerprint, double dt_s, double replica_wall_s,
                                 const std::optional<VtkSchedule>& vtk) {
   const auto t0 = clock_type::now();
   json completed = json::array();
   for (const auto& o : outcomes_) completed.push_back(o.to_json());
-  const json checkpoint = {{"step", sim.steps()}, {"t_us", sim.time_s() * 1e6},
+  const json checkpoint = {{"step", state.steps}, {"t_us", state.time_s * 1e6},
                            {"replica", rep}, {"written_utc", utc_timestamp()}};
   json st = {{"writer", std::string(version()) + " git " + git_commit()},
              {"job", job_},
@@ -290,7 +282,7 @@ bool JobRunner::save_checkpoint(int rep, const Model& model, const Simulation& s
              {"checkpoint", checkpoint}};
   const fs::path path = dir_ / run_files::kCheckpoint;
   try {
-    write_checkpoint(path, st, model, sim.state());
+    write_checkpoint(path, st, model, state);
   } catch (const InputError& e) {
     event(EventLevel::warning, std::string("checkpoint not written (the previous one, if any, stays): ") + e.what());
     return false;
@@ -300,7 +292,7 @@ bool JobRunner::save_checkpoint(int rep, const Model& model, const Simulation& s
   const auto bytes = fs::file_size(path, ec);
   std::ostringstream m;
   m.precision(4);
-  m << "checkpoint at step " << sim.steps() << " (t = " << sim.time_s() * 1e6 << " us): "
+  m << "checkpoint at step " << state.steps << " (t = " << state.time_s * 1e6 << " us): "
     << double(bytes) / (1 << 20) << " MiB in " << seconds_since(t0) << " s";
   event(EventLevel::info, m.str());
   return true;
@@ -480,6 +472,19 @@ ReplicaOutcome JobRunner::run_replica(int rep) {
   settings.compact_every_steps = job_["run"]["compact_every_steps"].get<int>();
   std::vector<std::unique_ptr<Load>> loads = job_loads(job_, model);
   if (split_) settings.contact_d_min_m = min_diameter_m(model.particles);
+  if (resuming) {
+    const json& st = resume_->run;
+    if (st.at("scene_fingerprint").get<std::string>() != hex64(fingerprint) ||
+        st.at("dt_s").get<double>() != o.dt_s)
+      throw InputError("checkpoint",
+                       "the scene rebuilt from the checkpoint's job differs from the one it saved "
+                       "(another build of brisance, or a packing file that changed); it cannot be resumed");
+    // The loads were built on the fresh scene (as the saved run's were); the saved particles
+    // and beams replace it before it is split. Split, the halo wants only intact beams.
+    model.particles = std::move(resume_->particles);
+    model.beams = std::move(resume_->beams);
+    if (split_) model.beams.compact();
+  }
   // Over several ranks each keeps its part of the scene (and of the loads) from here on.
   std::unique_ptr<RankPart> part =
       split_ ? split_->split(model, loads, settings.neighbor_skin_m, settings.dt_s) : nullptr;
@@ -494,16 +499,17 @@ ReplicaOutcome JobRunner::run_replica(int rep) {
   RunOutcome saved;
   const RunOutcome* resumed = nullptr;
   auto rep_t0 = clock_type::now();
+  // Over ranks every rank agrees whether files are written (rank 0 alone holds the folder), and a
+  // job that asks for checkpoints is refused if a load's state cannot be gathered.
+  const bool files = split_ ? split_->any(!dir_.empty()) : !dir_.empty();
+  if (part && files && (checkpoint_every_s_ > 0 || checkpoint_every_wall_s_ > 0))
+    if (const std::string why = part->checkpoint_refusal(); !why.empty())
+      throw InputError(checkpoint_every_s_ > 0 ? "/run/checkpoint_every_us" : "/run/checkpoint_every_wall_s",
+                       "checkpoints over " + std::to_string(split_->ranks()) + " MPI ranks cannot gather " + why +
+                           "; set it to 0 or run on one process");
   if (resuming) {
     const json& st = resume_->run;
-    if (st.at("scene_fingerprint").get<std::string>() != hex64(fingerprint) ||
-        st.at("dt_s").get<double>() != o.dt_s)
-      throw InputError("checkpoint",
-                       "the scene rebuilt from the checkpoint's job differs from the one it saved "
-                       "(another build of brisance, or a packing file that changed); it cannot be resumed");
-    model.particles = std::move(resume_->particles);
-    model.beams = std::move(resume_->beams);
-    sim.restore(std::move(resume_->simulation));
+    sim.restore(part ? part->scatter_state(std::move(resume_->simulation)) : std::move(resume_->simulation));
     saved.max_balance_error = st.at("run_loop").at("max_balance_error").get<double>();
     saved.energy = EnergyAccount::from_json(st.at("run_loop").at("energy"));
     resumed = &saved;
@@ -518,16 +524,21 @@ ReplicaOutcome JobRunner::run_replica(int rep) {
   loop.t_end_s = t_end_s_;
   loop.max_energy_error = job_["run"]["max_energy_error"].get<double>();
   loop.check_every_steps = 50;
+  auto last_checkpoint = clock_type::now();
+  // Over ranks a stop or a checkpoint must happen at the same step on every rank: the signals
+  // and rank 0's wall clock are agreed on at each check, and acted on right after it.
+  bool ranks_interrupted = false, ranks_wall_due = false;
   loop.on_check = [&](const Simulation& s, const EnergyAccount&) {
-    // Over ranks a stop must happen at the same step on every rank: an interrupt is folded into
-    // the cancel that all ranks agree on here (no checkpoint: they need one process).
-    const bool cancelled = (control_.cancel && control_.cancel->load()) ||
-                           (split_ && control_.interrupt && control_.interrupt->load());
+    const bool cancelled = control_.cancel && control_.cancel->load();
     if (split_ ? split_->any(cancelled) : cancelled) return false;
+    if (split_) {
+      ranks_interrupted = split_->any(control_.interrupt && control_.interrupt->load());
+      ranks_wall_due = split_->any(root_ && checkpoint_every_wall_s_ > 0 &&
+                                   seconds_since(last_checkpoint) >= checkpoint_every_wall_s_);
+    }
     report_progress(s, rep, o.particles, seconds_since(rep_t0), s.steps() >= total);
     return true;
   };
-  auto last_checkpoint = clock_type::now();
   std::size_t next_snapshot =
       resuming ? std::upper_bound(snapshot_steps.begin(), snapshot_steps.end(), sim.steps()) - snapshot_steps.begin()
                : 0;
@@ -549,12 +560,23 @@ ReplicaOutcome JobRunner::run_replica(int rep) {
         event(EventLevel::info, m.str());
       }
     }
-    if (split_) return true;  // stops come through on_check
-    const bool stop = control_.interrupt && control_.interrupt->load() && step < total;
-    if (dir_.empty()) return !stop;
-    const bool wall_due = checkpoint_every_wall_s_ > 0 && seconds_since(last_checkpoint) >= checkpoint_every_wall_s_;
+    const bool stop = (split_ ? ranks_interrupted : control_.interrupt && control_.interrupt->load()) && step < total;
+    if (!files) return !stop;
+    const bool wall_due =
+        split_ ? ranks_wall_due
+               : checkpoint_every_wall_s_ > 0 && seconds_since(last_checkpoint) >= checkpoint_every_wall_s_;
     if (stop || (step > 0 && step < total && (checkpoint_at.due(step) || wall_due))) {
-      const bool written = save_checkpoint(rep, model, s, so_far, fingerprint, o.dt_s, seconds_since(rep_t0), vtk);
+      bool written = false;
+      if (part) {
+        // Every rank sends its share; rank 0 writes the one-process checkpoint.
+        const Model whole = part->gather();
+        const SimulationState state = part->gather_state(s.state());
+        if (root_) written = save_checkpoint(rep, whole, state, so_far, fingerprint, o.dt_s, seconds_since(rep_t0), vtk);
+        written = split_->any(written);
+        ranks_wall_due = false;
+      } else {
+        written = save_checkpoint(rep, model, s.state(), so_far, fingerprint, o.dt_s, seconds_since(rep_t0), vtk);
+      }
       if (stop) checkpoint_written_ = written;
       last_checkpoint = clock_type::now();
     }
@@ -701,6 +723,7 @@ json JobRunner::run() {
     // Rank 0 writes the result; the others end with the same outcome.
     const RunOutcome& last = outcomes_.back().run;
     if (last.status == RunStatus::cancelled) throw RunCancelled("cancelled", json::object());
+    if (last.status == RunStatus::interrupted) throw RunInterrupted(last.reason, json::object(), checkpoint_written_);
     if (last.status != RunStatus::completed) throw RunFailure(last.reason, json::object());
     return json::object();
   }

@@ -9,6 +9,7 @@
 
 #include "engine/kernel/load.h"
 #include "engine/kernel/rank_exchange.h"
+#include "engine/kernel/simulation.h"
 #include "engine/model/model.h"
 
 namespace brisance {
@@ -24,6 +25,13 @@ class RankPart {
   /// What the result records about the split (rank 0; the others get null): per-rank particles,
   /// beams and ghosts with their imbalance, halo width and rebuilds, traffic per step.
   virtual nlohmann::json summary() = 0;
+  /// Checkpoints. Rank 0: the whole run's kernel state (the one-process layout) from every
+  /// rank's `mine`; the others an empty one.
+  virtual SimulationState gather_state(const SimulationState& mine) = 0;
+  /// This rank's share of `whole` (the state a checkpoint holds, read on every rank).
+  virtual SimulationState scatter_state(SimulationState whole) = 0;
+  /// Empty when checkpoints can gather every load's state; else why not.
+  virtual std::string checkpoint_refusal() const = 0;
 };
 
 class RankSplit {

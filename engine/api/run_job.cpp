@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "engine/api/job_runner.h"
+#include "engine/api/rank_split.h"
 #include "engine/api/run_files.h"
 #include "engine/api/work_estimate.h"
 #include "engine/io/job_schema.h"
@@ -84,7 +85,8 @@ json resume_job(CheckpointContents checkpoint, const std::filesystem::path& dir,
   // it says so here, not halfway through.
   const json job = validate_job(checkpoint.run["job"]);
   check_memory(job);
-  control.output_dir = dir.string();
+  // Over ranks rank 0 alone writes the run's files.
+  if (!control.ranks || control.ranks->rank() == 0) control.output_dir = dir.string();
   return run_validated_job(job, control, std::move(checkpoint));
 }
 

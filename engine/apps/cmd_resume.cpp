@@ -8,6 +8,7 @@
 #include "engine/api/run_files.h"
 #include "engine/api/run_job.h"
 #include "engine/apps/cli_args.h"
+#include "engine/apps/mpi_launch.h"
 #include "engine/apps/run_session.h"
 #include "engine/common/error.h"
 #include "engine/io/job_schema.h"
@@ -22,7 +23,9 @@ constexpr const char* kResumeUsage =
     "DIR` every run.checkpoint_every_us / run.checkpoint_every_wall_s, and when SIGTERM or\n"
     "Ctrl-C stopped it) to the result the run would have given without the stop: the same\n"
     "state_hash, energies and history, for any thread count. The job is the one in the\n"
-    "checkpoint; the log, history and snapshots continue in DIR.\n"
+    "checkpoint; the log, history and snapshots continue in DIR. Under mpirun -np R the run\n"
+    "continues split over R ranks (any R: a checkpoint does not depend on how the run that\n"
+    "wrote it was split), to the same state_hash.\n"
     "\n"
     "  --threads N         OpenMP threads (default: OpenMP's choice)\n"
     "  --quiet, -q         no progress line (warnings and errors still go to stderr)\n"
@@ -57,17 +60,23 @@ int cmd_resume(int argc, char** argv) {
   }
   if (dir.empty()) throw InputError("DIR", "missing; usage: brisance resume DIR [options]");
 
-  CheckpointContents checkpoint = read_run_checkpoint(dir);
-  SessionOptions session;
-  session.out_dir = dir;
-  session.threads = threads;
-  session.quiet = quiet;
-  session.append_log = true;
-  session.command = "resume";
-  session.job = validate_job(checkpoint.run["job"]);
-  return run_session(argc, argv, session, [&](const RunControl& control) {
-    return resume_job(std::move(checkpoint), dir, control);
-  });
+  // Under mpirun every rank reads the checkpoint (the folder must be visible to all, as the job
+  // file is to `run`) and takes its share; any number of ranks continues the same run.
+  const auto once = [&](RankSplit* split) {
+    CheckpointContents checkpoint = read_run_checkpoint(dir);
+    SessionOptions session;
+    session.split = split;
+    session.out_dir = dir;
+    session.threads = threads;
+    session.quiet = quiet;
+    session.append_log = true;
+    session.command = "resume";
+    session.job = validate_job(checkpoint.run["job"]);
+    return run_session(argc, argv, session, [&](const RunControl& control) {
+      return resume_job(std::move(checkpoint), dir, control);
+    });
+  };
+  return launched_by_mpirun() ? run_as_rank(once) : once(nullptr);
 }
 
 }  // namespace brisance

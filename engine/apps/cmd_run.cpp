@@ -15,15 +15,12 @@
 #include "engine/api/rank_split.h"
 #include "engine/apps/cli_args.h"
 #include "engine/apps/job_input.h"
+#include "engine/apps/mpi_launch.h"
 #include "engine/apps/run_session.h"
 #include "engine/common/error.h"
 #include "engine/io/job_schema.h"
 #include "engine/io/json_file.h"
 #include "engine/io/result_file.h"
-#if BRISANCE_MPI
-#include "engine/parallel/comm.h"
-#include "engine/parallel/mpi_run.h"
-#endif
 
 namespace brisance {
 namespace {
@@ -54,16 +51,17 @@ constexpr const char* kRunUsage =
     "\n"
     "Progress goes to stderr and DIR/log.txt, a summary to stdout. A new run removes the files an\n"
     "earlier run left in DIR. Exit 0 ok, 2 bad job or option (nothing is written), 3 the run\n"
-    "failed (the partial result is written, with status \"failed\"), 4 stopped by SIGTERM or\n"
-    "Ctrl-C after writing DIR/checkpoint.bin (status \"interrupted\"; `brisance resume DIR`\n"
+    "failed (the partial result is written, with status \"failed\"), 4 stopped by SIGTERM,\n"
+    "SIGUSR2 or Ctrl-C after writing DIR/checkpoint.bin (status \"interrupted\"; `brisance resume DIR`\n"
     "continues it to the same result). A second Ctrl-C kills the run at once. SIGUSR1 cancels\n"
     "the run without a checkpoint (status \"cancelled\", exit 3).\n"
     "\n"
     "Over several processes: mpirun -np R brisance run JOB.json [--threads T] splits the scene\n"
     "into R subdomains (T OpenMP threads each); the result has the same state_hash as on one\n"
     "process. Rank 0 writes the result, the log and the progress; a failure on any rank stops all\n"
-    "with its reason (docs/mpi.md). Checkpoints need one process: SIGTERM then stops the run\n"
-    "without one.\n";
+    "with its reason (docs/mpi.md). Checkpoints gather the ranks' parts into the one-process\n"
+    "checkpoint, which `brisance resume` continues on any number of ranks. mpirun kills the\n"
+    "ranks 1 s after forwarding SIGTERM: stop a split run with SIGUSR2 (forwarded, no kill).\n";
 
 struct RunOptions {
   std::string job_path;
@@ -130,13 +128,6 @@ void check_out_dir(const fs::path& dir) {
     throw InputError("--out", "cannot create " + dir.string() + ": " + probe.string() + " is not writable");
 }
 
-/// True when mpirun (Open MPI, or another PMI launcher) started this process.
-bool launched_by_mpirun() {
-  for (const char* v : {"OMPI_COMM_WORLD_SIZE", "PMIX_RANK", "PMI_RANK", "PMI_SIZE"})
-    if (std::getenv(v)) return true;
-  return false;
-}
-
 /// One run: on one process (`split` null), or as one rank of several (rank 0 alone reports and
 /// writes; the calls into run_job are the same on every rank).
 int run_once(const RunOptions& options, RankSplit* split) {
@@ -158,8 +149,6 @@ int run_once(const RunOptions& options, RankSplit* split) {
 
   std::error_code ec;
   const bool has_checkpoint = fs::exists(out_dir / run_files::kCheckpoint, ec);
-  if (split && split->ranks() > 1 && options.resume)
-    throw InputError("--resume", "checkpoints need a run on one process; run `brisance resume` without mpirun");
   if (has_checkpoint && options.resume) {
     CheckpointContents checkpoint = read_run_checkpoint(out_dir);
     const std::string mine = job_hash(validated), theirs = checkpoint.run.value("job_hash", "");
@@ -187,37 +176,6 @@ int run_once(const RunOptions& options, RankSplit* split) {
                      [&](const RunControl& control) { return run_job(validated, control); });
 }
 
-#if BRISANCE_MPI
-/// One rank of `mpirun -np R brisance run`. A failure that not every rank meets (a rank out of
-/// memory, a message that failed) would leave the others waiting forever: the failing rank tells
-/// rank 0 (which is then told at its next wait), rank 0 writes what it can and ends every rank.
-int run_as_rank(const RunOptions& options) {
-  parallel::MpiSession session;
-  parallel::Comm comm;
-  if (comm.size() == 1) return run_once(options, nullptr);
-  parallel::MpiRankSplit split(comm);
-  int code = 3;
-  std::string reason;
-  try {
-    return run_once(options, &split);
-  } catch (const parallel::RankFailure& e) {
-    reason = e.what();
-  } catch (const InputError& e) {
-    code = 2;
-    reason = e.pointer() + ": " + e.what();
-  } catch (const std::exception& e) {
-    reason = e.what();
-  }
-  if (comm.rank() != 0) {
-    comm.report_failure(reason);
-    // Rank 0 ends the job; should it be unable to, this rank does after a grace period.
-    for (int waited_s = 0; waited_s < 60; ++waited_s) ::sleep(1);
-    comm.abort(code);
-  }
-  std::fprintf(stderr, "%s: %s\n", code == 2 ? "error" : "run failed", reason.c_str());
-  comm.abort(code);
-}
-#endif
 
 }  // namespace
 
@@ -227,15 +185,8 @@ int cmd_run(int argc, char** argv) {
     std::fputs(kRunUsage, stdout);
     return 0;
   }
-  if (launched_by_mpirun()) {
-#if BRISANCE_MPI
-    return run_as_rank(options);
-#else
-    throw InputError("mpirun", "this brisance was built without MPI (-DBRISANCE_MPI=OFF): mpirun "
-                               "would start independent copies of the same run; rebuild with "
-                               "Open MPI (libopenmpi-dev) found, or run without mpirun");
-#endif
-  }
+  if (launched_by_mpirun())
+    return run_as_rank([&](RankSplit* split) { return run_once(options, split); });
   return run_once(options, nullptr);
 }
 

@@ -31,17 +31,21 @@ extern "C" void on_interrupt(int signal) {
 extern "C" void on_cancel(int) { g_cancel.store(true); }
 
 /// While the run goes: SIGINT and SIGTERM stop it after a checkpoint, SIGUSR1 cancels it
-/// (a job service's cancel: no checkpoint, status "cancelled"). Restores the previous handlers.
+/// (a job service's cancel: no checkpoint, status "cancelled"). SIGUSR2 stops it after a
+/// checkpoint too: mpirun forwards it to every rank without killing them a second later, as it
+/// does after forwarding SIGTERM. Restores the previous handlers.
 class SignalGuard {
  public:
   SignalGuard()
       : int_(std::signal(SIGINT, on_interrupt)),
         term_(std::signal(SIGTERM, on_interrupt)),
-        usr1_(std::signal(SIGUSR1, on_cancel)) {}
+        usr1_(std::signal(SIGUSR1, on_cancel)),
+        usr2_(std::signal(SIGUSR2, on_interrupt)) {}
   ~SignalGuard() {
     std::signal(SIGINT, int_);
     std::signal(SIGTERM, term_);
     std::signal(SIGUSR1, usr1_);
+    std::signal(SIGUSR2, usr2_);
   }
   SignalGuard(const SignalGuard&) = delete;
   SignalGuard& operator=(const SignalGuard&) = delete;
@@ -50,6 +54,7 @@ class SignalGuard {
   void (*int_)(int);
   void (*term_)(int);
   void (*usr1_)(int);
+  void (*usr2_)(int);
 };
 
 const json* at(const json& doc, const char* pointer) {
@@ -126,8 +131,10 @@ int run_session(int argc, char** argv, const SessionOptions& options,
     SignalGuard signals;
     try {
       body(control);
-    } catch (const RunFailure&) {
-      return 3;
+    } catch (const RunFailure& failure) {
+      // Stopped by a signal after the checkpoint rank 0 wrote: every rank exits as it does.
+      const auto* interrupted = dynamic_cast<const RunInterrupted*>(&failure);
+      return interrupted && interrupted->checkpoint_written() ? kExitInterrupted : 3;
     }
     return 0;
   }

@@ -21,8 +21,8 @@ void Simulation::pair_fields(State& s, Self& sim, F&& f) {
 }
 
 SimulationState Simulation::state() const {
-  if (exchange_)
-    throw RunError("a run split over ranks cannot write a checkpoint (checkpoints need one rank)");
+  // Over ranks this is the rank's share (its exact sums, its particles' loads); RankPart
+  // gathers the shares into the one-process state a checkpoint holds.
   SimulationState s;
   pair_fields(s, *this, [](auto& to, const auto& from) { to = from; });
   s.contacts = contacts_.list_state();
@@ -36,8 +36,6 @@ SimulationState Simulation::state() const {
 }
 
 void Simulation::restore(SimulationState s) {
-  if (exchange_)
-    throw RunError("a run split over ranks cannot be restored from a checkpoint (checkpoints need one rank)");
   if (s.loads.size() != loads_.size())
     throw InputError("checkpoint", "the checkpoint holds " + std::to_string(s.loads.size()) +
                                        " loads, the job makes " + std::to_string(loads_.size()));
@@ -49,6 +47,8 @@ void Simulation::restore(SimulationState s) {
   contacts_.restore_list_state(std::move(s.contacts));
   adj_.build(model_.particles.size(), model_.beams);
   pair_fields(s, *this, [](const auto& from, auto& to) { to = from; });
+  // Over ranks: rank 0 holds the whole count until the next energy account sums the shares.
+  broken_total_all_ranks_ = broken_total_;
 }
 
 }  // namespace brisance

@@ -11,26 +11,46 @@
 
 #include "engine/common/error.h"
 #include "engine/common/exact_sum.h"
+#include "engine/common/vec3.h"
 
 namespace brisance {
 
+/// One value a StateWriter wrote, as its optional log records it: what a run split over ranks
+/// needs to map a load's state between one rank's part and the whole scene's layout
+/// (engine/parallel/load_states.h) without knowing the load.
+struct StateField {
+  enum class Kind : std::uint8_t { scalar, vector, exact_sum };
+  /// What an element is made of: doubles (double, Vec3), an integer of 4 or more bytes, one
+  /// byte, or anything else.
+  enum class Element : std::uint8_t { doubles, wide_integer, byte, other };
+  Kind kind = Kind::scalar;
+  Element element = Element::other;
+  std::size_t offset = 0;     ///< first byte of the value (of the elements, for a vector)
+  std::size_t elem_size = 0;  ///< bytes of the value (of one element, for a vector)
+  std::uint64_t count = 1;    ///< elements (1 for a scalar or an exact sum)
+};
+
 class StateWriter {
  public:
-  explicit StateWriter(std::string& out) : out_(out) {}
+  explicit StateWriter(std::string& out, std::vector<StateField>* log = nullptr)
+      : out_(out), log_(log) {}
   template <class T>
   void put(const T& v) {
     static_assert(std::is_trivially_copyable_v<T>);
+    note<T>(StateField::Kind::scalar, 1);
     out_.append(reinterpret_cast<const char*>(&v), sizeof(T));
   }
   template <class T>
   void put(const std::vector<T>& v) {
     static_assert(std::is_trivially_copyable_v<T>);
-    put(static_cast<std::uint64_t>(v.size()));
+    raw(static_cast<std::uint64_t>(v.size()));
+    note<T>(StateField::Kind::vector, v.size());
     out_.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
   }
   void put(const std::vector<bool>&) = delete;
   void put(const std::string& s) {
-    put(static_cast<std::uint64_t>(s.size()));
+    raw(static_cast<std::uint64_t>(s.size()));
+    note<char>(StateField::Kind::vector, s.size());
     out_.append(s);
   }
   template <class T>
@@ -40,14 +60,32 @@ class StateWriter {
   }
   /// An exact sum as its words (ExactSum::words), not its rounded value: a resumed run adds on
   /// to the same exact sum.
-  void put(const ExactSum& s) { put(s.words()); }
+  void put(const ExactSum& s) {
+    note<ExactSum::Words>(StateField::Kind::exact_sum, 1);
+    raw(s.words());
+  }
   void put(const std::vector<std::string>& v) {
     put(static_cast<std::uint64_t>(v.size()));
     for (const auto& x : v) put(x);
   }
 
  private:
+  template <class T>
+  void raw(const T& v) {
+    out_.append(reinterpret_cast<const char*>(&v), sizeof(T));
+  }
+  template <class T>
+  void note(StateField::Kind kind, std::uint64_t count) {
+    if (!log_) return;
+    using E = StateField::Element;
+    const E e = std::is_same_v<T, double> || std::is_same_v<T, Vec3> ? E::doubles
+                : std::is_integral_v<T> && sizeof(T) >= 4            ? E::wide_integer
+                : sizeof(T) == 1                                     ? E::byte
+                                                                     : E::other;
+    log_->push_back({kind, e, out_.size(), sizeof(T), count});
+  }
   std::string& out_;
+  std::vector<StateField>* log_;
 };
 
 /// Reads what a StateWriter wrote. A stream that ends early or holds an impossible length is

@@ -4,6 +4,8 @@
 #include <cstring>
 
 #include "engine/parallel/decompose.h"
+#include "engine/parallel/load_states.h"
+#include "engine/parallel/rank_state.h"
 
 namespace brisance::parallel {
 
@@ -26,10 +28,29 @@ class MpiRankPart : public RankPart {
   RankExchange& exchange() override { return *part_.exchange; }
   Model gather() override { return gather_model(comm_, part_.model, part_.exchange->halo()); }
   nlohmann::json summary() override;
+  SimulationState gather_state(const SimulationState& mine) override {
+    return parallel::gather_state(comm_, *part_.exchange, part_.model, mine, loads_);
+  }
+  SimulationState scatter_state(SimulationState whole) override {
+    return parallel::scatter_state(comm_.rank() == 0, part_.exchange->halo(), part_.model, std::move(whole),
+                                   loads_);
+  }
+  std::string checkpoint_refusal() const override {
+    for (std::size_t k = 0; k < loads_.size(); ++k)
+      if (!loads_[k].unmappable().empty())
+        return "load " + std::to_string(k + 1) + " of " + std::to_string(loads_.size()) + ": " +
+               loads_[k].unmappable();
+    return {};
+  }
+  /// Splits each load (built on the whole scene) to this rank, keeping the map of its state.
+  void split_loads(std::vector<std::unique_ptr<Load>>& loads, const ParticleRenumbering& to_local) {
+    for (auto& l : loads) loads_.emplace_back(comm_, *l, to_local, part_.model);
+  }
 
  private:
   Comm& comm_;
   RankModel part_;
+  std::vector<LoadStateMap> loads_;
   std::chrono::steady_clock::time_point t0_;
   double wait0_;
 };
@@ -85,7 +106,7 @@ std::unique_ptr<RankPart> MpiRankSplit::split(Model& whole,
   const ParticleRenumbering to_local = std::move(local.global_to_local);
   auto part = std::make_unique<MpiRankPart>(comm_, std::move(local));
   // The loads bind to the part's model where it will stay.
-  for (auto& l : loads) l->renumber(to_local, part->model());
+  part->split_loads(loads, to_local);
   whole = Model{};
   return part;
 }

@@ -2,6 +2,7 @@
 // state_hash and the same result (energies, fragments, fits) for any R × T, on the quickstart,
 // a coarse blasted cylinder and a crack cube; and failures that stop every rank with a reason.
 #include <gtest/gtest.h>
+#include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -145,15 +146,66 @@ TEST_F(Ranks, BondDampedQuickstartIsTheSameOnTwoRanks) {
   expect_split_recorded(split, 2);
 }
 
-TEST_F(Ranks, CheckpointsOnSeveralRanksAreRefusedNamingTheField) {
-  for (const char* field : {"checkpoint_every_us", "checkpoint_every_wall_s"}) {
-    const Outcome o = launch(2, std::string("'" BRISANCE_BINARY "' run '") + BRISANCE_SOURCE_DIR +
-                                    "/examples/quickstart.json' --quiet --out out --set run.t_end_us=1 "
-                                    "--set run." + field + "=0.5");
-    EXPECT_EQ(o.exit_code, 2) << field << ": " << o.err;
-    EXPECT_NE(o.err.find(field), std::string::npos) << o.err;
-    EXPECT_NE(o.err.find("one process"), std::string::npos) << o.err;
-    EXPECT_FALSE(fs::exists(dir_ / "out" / "result.json")) << field;
+/// `mpirun -np ranks COMMAND` started in the background (its pid is mpirun's).
+pid_t launch_background(const fs::path& dir, int ranks, const std::string& command, const fs::path& err) {
+  const std::string cmd = "cd '" + dir.string() + "' && OMP_WAIT_POLICY=passive exec '" BRISANCE_MPIEXEC
+                          "' --allow-run-as-root --oversubscribe --bind-to none -np " +
+                          std::to_string(ranks) + " " + command + " >/dev/null 2>'" + err.string() + "' </dev/null";
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    ::execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  return pid;
+}
+
+int exit_code_of(pid_t pid) {
+  int status = 0;
+  if (::waitpid(pid, &status, 0) != pid) return -1;
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -WTERMSIG(status);
+}
+
+// Checkpoints of a split run: SIGUSR2 to mpirun (forwarded to every rank) stops the run on 2
+// ranks after rank 0 wrote the one-process checkpoint, every rank exits 4, and `brisance resume`
+// on 1, 2 and 3 ranks ends with the result of the one-process run that was never stopped.
+TEST_F(Ranks, CheckpointOnTwoRanksResumesOnOneTwoAndThreeToTheUninterruptedResult) {
+  const std::string sets =
+      "--set run.t_end_us=3 --set run.checkpoint_every_us=0.4 --set run.history_every_us=0.25 "
+      "--set 'analysis.fit=\"none\"'";
+  const json want = run("quickstart.json", sets, 0, 1);
+  ASSERT_GT(want["broken_beams"].get<long>(), 0);
+
+  const fs::path err = dir_ / "split.stderr";
+  const pid_t mpirun = launch_background(dir_, 2,
+                                         std::string("'" BRISANCE_BINARY "' run '") + BRISANCE_SOURCE_DIR +
+                                             "/examples/quickstart.json' --quiet --out split --threads 1 " + sets,
+                                         err);
+  ASSERT_GT(mpirun, 0);
+  bool appeared = false;
+  for (int k = 0; k < 6000 && !appeared; ++k) {
+    appeared = fs::exists(dir_ / "split" / "checkpoint.bin");
+    if (!appeared) ::usleep(20000);
+  }
+  ASSERT_TRUE(appeared) << read_text(err);
+  ::kill(mpirun, SIGUSR2);
+  const int code = exit_code_of(mpirun);
+  ASSERT_EQ(code, 4) << read_text(err);
+  ASSERT_TRUE(fs::exists(dir_ / "split" / "checkpoint.bin"));
+  const json stopped = json::parse(read_text(dir_ / "split" / "result.json"));
+  EXPECT_EQ(stopped["status"], "interrupted");
+  EXPECT_NE(read_text(dir_ / "split" / "log.txt").find("checkpoint at step"), std::string::npos);
+
+  for (int ranks : {0, 2, 3}) {
+    const std::string got = "resumed_on_" + std::to_string(ranks);
+    fs::copy(dir_ / "split", dir_ / got, fs::copy_options::recursive);
+    const Outcome o = launch(ranks, std::string("'" BRISANCE_BINARY "' resume ") + got + " --quiet --threads 1");
+    ASSERT_EQ(o.exit_code, 0) << ranks << " ranks: " << o.err;
+    const json r = json::parse(read_text(dir_ / got / "result.json"));
+    expect_same_result(want, r, "resumed on " + std::to_string(ranks) + " ranks");
+    EXPECT_EQ(r["provenance"]["ranks"], ranks == 0 ? 1 : ranks);
+    ASSERT_TRUE(r["provenance"].contains("resumes"));
+    EXPECT_EQ(r["provenance"]["resumes"].back()["ranks"], ranks == 0 ? 1 : ranks);
+    EXPECT_FALSE(fs::exists(dir_ / got / "checkpoint.bin"));
   }
 }
 
