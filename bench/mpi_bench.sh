@@ -91,5 +91,19 @@ for name in ("quickstart_1x2", "quickstart_2x1", "quickstart_3x1"):
     d = r.get("decomposition", {})
     print(f"| {name} | {r['state_hash']} | {rate(r):.3g} | {d.get('halo_rebuilds', '-')} | "
           f"{[round(x, 2) for x in d.get('communication_wait_s_per_rank', [])]} |")
+# The end of a split run: the whole model to rank 0, which labels the fragments (and runs the rest
+# of the analysis); against the stepping time of the same run.
+print("\n| run | particles | beams | gathered MB | B/particle | gather s | labelling s | labelling ns/particle | stepping s | (gather + labelling) / stepping | load avg |")
+print("|---|---|---|---|---|---|---|---|---|---|---|")
+for path in sorted(glob.glob(os.path.join(out, "*.json"))):
+    r = json.load(open(path))
+    g = r.get("decomposition", {}).get("final_gather")
+    if not g or "scene" not in r:
+        continue
+    n, nb = r["scene"]["particles"], r["scene"]["beams"]
+    run_s = r["timing"]["run_s"]
+    print(f"| {os.path.basename(path)[:-5]} | {n} | {nb} | {g['bytes'] / 1e6:.1f} | {g['bytes'] / n:.0f} | "
+          f"{g['s']:.3f} | {g['labelling_s']:.3f} | {g['labelling_s'] / n * 1e9:.0f} | {run_s:.1f} | "
+          f"{(g['s'] + g['labelling_s']) / run_s:.4f} | {r['bench_load_average']} |")
 EOF
 /usr/bin/python3 "$root/bench/mpi_scaling_model.py" --check "$out"

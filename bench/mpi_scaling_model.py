@@ -40,6 +40,10 @@ NETWORKS = {
     "ethernet_25g": (15e-6, 2.8e9),
 }
 CORES_PER_NODE = 32
+# Measured by bench/mpi_bench.sh (final_gather in the 2-rank results): the whole model's bytes per
+# particle in the final gather to rank 0, and rank 0's labelling time per particle.
+GATHER_BYTES_PER_PARTICLE = 520.0
+LABEL_NS_PER_PARTICLE = 60.0
 LAYOUTS = {  # name: threads per rank (ranks per node = CORES_PER_NODE / threads)
     "pure MPI, 32 ranks x 1 thread per node": 1,
     "hybrid, 4 ranks x 8 threads per node": 8,
@@ -171,6 +175,51 @@ def lab_cylinder(args):
           " they must be done by slab and distributed, see docs/mpi.md)")
 
 
+def final_analysis(args):
+    """The end of a run: fragment labelling, gathered to rank 0 (today) or distributed."""
+    print("\n## the final fragment labelling: the whole model gathered to rank 0 (today) against a"
+          " distributed labelling")
+    print(f"assumed: {args.gather_bytes_per_particle:g} B per particle gathered (particles and their"
+          f" beams, measured), {args.label_ns_per_particle:g} ns per particle to label on one core"
+          f" (measured), {args.beams_per_particle:g} beams per particle, {args.node_memory_gib:g} GiB per node,"
+          f" fragments = {args.fragment_fraction:g} x particles; bytes into rank 0 through its node's link\n")
+    print("| particles | ranks x threads | network | gather s | rank 0 labels s | rank 0 needs GiB | fits a node |"
+          " distributed: local s | boundary pairs | boundary s | fragment list s | distributed s |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|")
+    D, Lc, hole = 0.140, 0.280, 0.010
+    volume = math.pi / 4 * (D * D - hole * hole) * Lc
+    fill = volume / (D * D * Lc)
+    for N, label in ((1e8, "cube"), (1e9, "lab cylinder")):
+        d = (volume * 0.74 / N * 6 / math.pi) ** (1 / 3) if label == "lab cylinder" else args.d
+        aspect = (1.0, 1.0, 2.0) if label == "lab cylinder" else (1.0, 1.0, 1.0)
+        f = fill if label == "lab cylinder" else 1.0
+        for R, T in ((64, 1), (256, 1), (1024, 1), (128, 8)):
+            for network in NETWORKS:
+                alpha, beta_node = NETWORKS[network]
+                per_node = CORES_PER_NODE // T
+                remote = max(0.0, 1 - per_node / R)
+                t_gather = N * args.gather_bytes_per_particle * remote / beta_node + R * alpha
+                t_label = N * args.label_ns_per_particle * 1e-9
+                need = N * (args.gather_bytes_per_particle + 16) / 2**30
+                fits = need < args.node_memory_gib * 0.8
+                # Distributed: union-find over the rank's own beams, then the rank-crossing beams'
+                # (label, label) pairs to rank 0 (16 B each), united there and sent back; then each
+                # fragment's (label, particles, volume, mass) to rank 0 for the size distribution.
+                t_local = N / R * args.label_ns_per_particle * 1e-9
+                g, _, _, _ = halo(N, R, d, aspect, f, width_d=1.0)
+                pairs = R * g * args.beams_per_particle / 2
+                t_boundary = 2 * (pairs * 16 * remote / beta_node + math.ceil(math.log2(R)) * alpha) + \
+                    pairs * args.label_ns_per_particle * 1e-9
+                frags = N * args.fragment_fraction
+                t_list = frags * 32 * remote / beta_node + frags * 20e-9
+                t_dist = t_local + t_boundary + t_list
+                print(f"| {N:.0e} {label} | {R} x {T} | {network} | {t_gather:.3g} | {t_label:.3g} | {need:.0f} |"
+                      f" {'yes' if fits else 'no'} | {t_local:.3g} | {pairs:.3g} | {t_boundary:.3g} | {t_list:.3g} |"
+                      f" {t_dist:.3g} |")
+    print("\n(compare with the run's hours above: the gather and labelling are seconds to minutes;"
+          " the limit is rank 0's memory, not time)")
+
+
 def check(args):
     """Measured halo traffic and ghosts (bench/mpi_bench.sh results) against the model's count."""
     rows = []
@@ -222,12 +271,21 @@ def main():
     ap.add_argument("--t-end-us", type=float, default=150.0, help="simulated time of the lab cylinder run")
     ap.add_argument("--fracture-slowdown", type=float, default=1.5,
                     help="fracturing step cost over intact (contacts of freed particles)")
+    ap.add_argument("--gather-bytes-per-particle", type=float, default=GATHER_BYTES_PER_PARTICLE,
+                    help="bytes a particle and its beams take in the final gather (bench/mpi_bench.sh)")
+    ap.add_argument("--label-ns-per-particle", type=float, default=LABEL_NS_PER_PARTICLE,
+                    help="ns per particle rank 0 takes to label the fragments (bench/mpi_bench.sh)")
+    ap.add_argument("--beams-per-particle", type=float, default=6.0, help="intact beams per particle (FCC: 6)")
+    ap.add_argument("--node-memory-gib", type=float, default=192.0, help="memory of one node, GiB")
+    ap.add_argument("--fragment-fraction", type=float, default=0.05,
+                    help="fragments per particle at the end (a heavily fragmented run)")
     args = ap.parse_args()
     args.aspect, args.fill = (1.0, 1.0, 1.0), 1.0
     if args.check:
         return check(args)
     scaling_tables(args)
     lab_cylinder(args)
+    final_analysis(args)
     return 0
 
 

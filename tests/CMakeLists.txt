@@ -67,7 +67,7 @@ if(BRISANCE_MPI)
            COMMAND ${BRISANCE_MPIEXEC} ${mpirun_flags} -np 2 $<TARGET_FILE:test_mpi>)
   add_test(NAME mpi.split_run.np3
            COMMAND ${BRISANCE_MPIEXEC} ${mpirun_flags} -np 3 $<TARGET_FILE:test_mpi>
-                   --gtest_filter=*Crack*:*Cylinder*:*Halo*:*Exact*)
+                   --gtest_filter=*Crack*:*Cylinder*:*Halo*:*Exact*:*LoadStates*)
   set_tests_properties(mpi.split_run.np2 mpi.split_run.np3 PROPERTIES LABELS mpi TIMEOUT 1200
                        ENVIRONMENT "OMP_WAIT_POLICY=passive;OMP_NUM_THREADS=1")
   # The command line under mpirun, and a failure on one rank.

@@ -606,9 +606,11 @@ ReplicaOutcome JobRunner::run_replica(int rep) {
   if (grinding) o.grinding = body_spin(model.particles, 0, 0, grinding_mid_m).to_json();
   total_particle_steps_ += o.steps * o.particles;
 
+  const Stopwatch label_watch;
   const analysis::FragmentLabels labels =
       analysis::label_fragments(model.particles.size(), model.beams.i.data(), model.beams.j.data(),
                                 model.beams.intact.data(), model.beams.size());
+  if (part) decomposition_["final_gather"]["labelling_s"] = label_watch.seconds();
   std::vector<double> vol(labels.size.size(), 0.0);
   for (std::size_t i = 0; i < model.particles.size(); ++i) {
     const double r = model.particles.radius[i];

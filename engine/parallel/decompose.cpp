@@ -73,7 +73,7 @@ RankModel decompose(Comm& comm, const Model& whole, const HaloSettings& settings
   return out;
 }
 
-Model gather_model(Comm& comm, const Model& local, const Halo& halo) {
+Model gather_model(Comm& comm, const Model& local, const Halo& halo, std::uint64_t* bytes) {
   const ParticleStore& p = local.particles;
   std::vector<ParticleRow> rows(halo.owned_count);
   for (std::size_t k = 0; k < halo.owned_count; ++k) {
@@ -103,6 +103,7 @@ Model gather_model(Comm& comm, const Model& local, const Halo& halo) {
   const std::vector<std::byte> all_beams = comm.gather_to_root(to_bytes(beams));
   Model whole;
   if (comm.rank() != 0) return whole;
+  if (bytes) *bytes = all_rows.size() + all_beams.size();
   whole.section = local.section;
   whole.material = local.material;
   const std::size_t n = all_rows.size() / sizeof(ParticleRow);

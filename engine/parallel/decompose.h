@@ -27,6 +27,7 @@ RankModel decompose(Comm& comm, const Model& whole, const HaloSettings& settings
 
 /// On rank 0: the whole model in the global order (every rank's owned particles, and the beams
 /// each owns, i.e. whose i end it owns); on the others an empty Model.
-Model gather_model(Comm& comm, const Model& local, const Halo& halo);
+/// `bytes` (rank 0): what the gather moved, rank 0's own part included.
+Model gather_model(Comm& comm, const Model& local, const Halo& halo, std::uint64_t* bytes = nullptr);
 
 }  // namespace brisance::parallel

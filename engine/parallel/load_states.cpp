@@ -207,10 +207,19 @@ LoadStateMap::LoadStateMap(Comm& comm, Load& load, const ParticleRenumbering& to
         origin_[i] = *c;
         break;
       }
-    if (origin_[i].size() != counts[i]) differs("a byte vector of its state follows no map its markers agree with");
+    if (origin_[i].size() == counts[i]) continue;
+    // No map: the run can still start when the vector holds one value throughout (a fresh
+    // load's flags), but its checkpoints cannot be gathered.
+    const std::string_view w = whole_values[i];
+    if (!w.empty() && w.find_first_not_of(w[0]) != std::string_view::npos)
+      differs("a byte vector of its state follows no map its markers agree with, and its entries differ");
+    origin_[i].assign(counts[i], 0);
+    unmappable_ = "a byte vector of its state follows no map (entries in another order than the particles')";
   }
+  if (!comm.all(unmappable_.empty()) && unmappable_.empty())
+    unmappable_ = "another rank's part of its state follows no map";
   {
-    const std::string share = rank_share(real);  // the reader points into it
+    const std::string share = share_of(real);  // the reader points into it
     StateReader r(share);
     load.restore_state(r);
     r.expect_end();
@@ -233,6 +242,10 @@ LoadStateMap::LoadStateMap(Comm& comm, Load& load, const ParticleRenumbering& to
 
 std::string LoadStateMap::rank_share(const std::string& whole) const {
   if (!unmappable_.empty()) throw RunError("a load's state cannot be split over ranks: " + unmappable_);
+  return share_of(whole);
+}
+
+std::string LoadStateMap::share_of(const std::string& whole) const {
   std::vector<std::uint64_t> counts;
   for (const StateField& f : fields_) counts.push_back(f.count);
   const std::vector<std::string_view> values = split_fields(whole, fields_, &counts);

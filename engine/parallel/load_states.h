@@ -10,8 +10,9 @@
 // (the split's own renumbering, which keeps per-particle entries with their particles), and the
 // markers read back. Bytes cannot hold large markers: a byte vector takes the map of a marked
 // vector of the same lengths, the identity, or its rank's slice in rank order, whichever its
-// markers (k mod 251 + 1) agree with. Ownership of particles does not change during a run, so
-// the maps hold to the end.
+// markers (k mod 251 + 1) agree with; when none does (or a vector holds records that carry no
+// marker), checkpoints of the run are refused, naming the load. Ownership of particles does not
+// change during a run, so the maps hold to the end.
 //
 // Whole → rank: vectors by the map, scalars as they are, exact sums on rank 0 (zero elsewhere,
 // so the ranks' sum is the whole). Rank → whole: vectors placed by the maps, scalars and
@@ -42,6 +43,7 @@ class LoadStateMap {
   std::string whole(Comm& comm, const std::string& share) const;
 
  private:
+  std::string share_of(const std::string& whole) const;
   std::vector<StateField> fields_;  ///< the whole load's fields, in write order
   /// Per field: this rank's vector elements as indices into the whole vector (vectors only).
   std::vector<std::vector<std::uint64_t>> origin_;

@@ -26,7 +26,12 @@ class MpiRankPart : public RankPart {
         wait0_(comm.stats().wait_s) {}
   Model& model() override { return part_.model; }
   RankExchange& exchange() override { return *part_.exchange; }
-  Model gather() override { return gather_model(comm_, part_.model, part_.exchange->halo()); }
+  Model gather() override {
+    const auto t0 = std::chrono::steady_clock::now();
+    Model whole = gather_model(comm_, part_.model, part_.exchange->halo(), &gather_bytes_);
+    gather_s_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return whole;
+  }
   nlohmann::json summary() override;
   SimulationState gather_state(const SimulationState& mine) override {
     return parallel::gather_state(comm_, *part_.exchange, part_.model, mine, loads_);
@@ -51,6 +56,8 @@ class MpiRankPart : public RankPart {
   Comm& comm_;
   RankModel part_;
   std::vector<LoadStateMap> loads_;
+  std::uint64_t gather_bytes_ = 0;  // the last gather's (rank 0)
+  double gather_s_ = 0;
   std::chrono::steady_clock::time_point t0_;
   double wait0_;
 };
@@ -93,6 +100,9 @@ nlohmann::json MpiRankPart::summary() {
   out["ghost_bytes_per_step_per_rank"] = bytes_sent;
   out["halo_s_per_rank"] = halo;
   out["communication_wait_s_per_rank"] = wait;
+  // The whole model to rank 0 for the analysis (fragments, fits, the state hash): the last
+  // gather before this summary.
+  out["final_gather"] = {{"bytes", gather_bytes_}, {"s", gather_s_}};
   return out;
 }
 
