@@ -3,6 +3,8 @@
 // state gathered from the ranks equals the whole load's; what cannot be mapped is refused.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "engine/parallel/decompose.h"
 #include "engine/parallel/load_states.h"
 #include "tests/mpi/rank_fixture.h"
@@ -35,7 +37,7 @@ class Shuffled : public Load {
       const Vec3 x = p.position(particles_[k]);
       work_.add(t_s * x.x - last_[k].z);
       last_[k] = x;
-      flags_[k] = static_cast<unsigned char>((flags_[k] + particles_[k]) % 200);
+      flags_[k] = static_cast<unsigned char>((flags_[k] + static_cast<unsigned>(std::fabs(x.x) * 1e5)) % 200);
       records_[k].a += static_cast<std::int32_t>(k);
     }
   }
