@@ -42,8 +42,8 @@ NETWORKS = {
 CORES_PER_NODE = 32
 # Measured by bench/mpi_bench.sh (final_gather in the 2-rank results): the whole model's bytes per
 # particle in the final gather to rank 0, and rank 0's labelling time per particle.
-GATHER_BYTES_PER_PARTICLE = 520.0
-LABEL_NS_PER_PARTICLE = 60.0
+GATHER_BYTES_PER_PARTICLE = 515.0
+LABEL_NS_PER_PARTICLE = 150.0
 LAYOUTS = {  # name: threads per rank (ranks per node = CORES_PER_NODE / threads)
     "pure MPI, 32 ranks x 1 thread per node": 1,
     "hybrid, 4 ranks x 8 threads per node": 8,
