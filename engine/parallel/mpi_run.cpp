@@ -4,6 +4,8 @@
 #include <cstring>
 
 #include "engine/parallel/decompose.h"
+#include "engine/parallel/load_states.h"
+#include "engine/parallel/rank_state.h"
 
 namespace brisance::parallel {
 
@@ -24,12 +26,38 @@ class MpiRankPart : public RankPart {
         wait0_(comm.stats().wait_s) {}
   Model& model() override { return part_.model; }
   RankExchange& exchange() override { return *part_.exchange; }
-  Model gather() override { return gather_model(comm_, part_.model, part_.exchange->halo()); }
+  Model gather() override {
+    const auto t0 = std::chrono::steady_clock::now();
+    Model whole = gather_model(comm_, part_.model, part_.exchange->halo(), &gather_bytes_);
+    gather_s_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return whole;
+  }
   nlohmann::json summary() override;
+  SimulationState gather_state(const SimulationState& mine) override {
+    return parallel::gather_state(comm_, *part_.exchange, part_.model, mine, loads_);
+  }
+  SimulationState scatter_state(SimulationState whole) override {
+    return parallel::scatter_state(comm_.rank() == 0, part_.exchange->halo(), part_.model, std::move(whole),
+                                   loads_);
+  }
+  std::string checkpoint_refusal() const override {
+    for (std::size_t k = 0; k < loads_.size(); ++k)
+      if (!loads_[k].unmappable().empty())
+        return "load " + std::to_string(k + 1) + " of " + std::to_string(loads_.size()) + ": " +
+               loads_[k].unmappable();
+    return {};
+  }
+  /// Splits each load (built on the whole scene) to this rank, keeping the map of its state.
+  void split_loads(std::vector<std::unique_ptr<Load>>& loads, const ParticleRenumbering& to_local) {
+    for (auto& l : loads) loads_.emplace_back(comm_, *l, to_local, part_.model);
+  }
 
  private:
   Comm& comm_;
   RankModel part_;
+  std::vector<LoadStateMap> loads_;
+  std::uint64_t gather_bytes_ = 0;  // the last gather's (rank 0)
+  double gather_s_ = 0;
   std::chrono::steady_clock::time_point t0_;
   double wait0_;
 };
@@ -72,6 +100,9 @@ nlohmann::json MpiRankPart::summary() {
   out["ghost_bytes_per_step_per_rank"] = bytes_sent;
   out["halo_s_per_rank"] = halo;
   out["communication_wait_s_per_rank"] = wait;
+  // The whole model to rank 0 for the analysis (fragments, fits, the state hash): the last
+  // gather before this summary.
+  out["final_gather"] = {{"bytes", gather_bytes_}, {"s", gather_s_}};
   return out;
 }
 
@@ -85,7 +116,7 @@ std::unique_ptr<RankPart> MpiRankSplit::split(Model& whole,
   const ParticleRenumbering to_local = std::move(local.global_to_local);
   auto part = std::make_unique<MpiRankPart>(comm_, std::move(local));
   // The loads bind to the part's model where it will stay.
-  for (auto& l : loads) l->renumber(to_local, part->model());
+  part->split_loads(loads, to_local);
   whole = Model{};
   return part;
 }
