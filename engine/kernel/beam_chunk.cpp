@@ -86,17 +86,10 @@ namespace {
   ch.root[c] = ch.dx[c] * ch.dx[c] + ch.dy[c] * ch.dy[c] + ch.dz[c] * ch.dz[c];
 }
 
-[[gnu::always_inline]] inline void lane(const BeamChunkInput& in, std::size_t k, int c,
-                                        const ChordLanes& ch, BeamChunk& out) {
-  const std::uint32_t i = in.bi[k], j = in.bj[k];
-  const BeamDeformation d = beam_deformation_from_root(
-      Vec3{ch.dx[c], ch.dy[c], ch.dz[c]}, ch.root[c], Quat{in.qw[i], in.qx[i], in.qy[i], in.qz[i]},
-      Quat{in.qw[j], in.qx[j], in.qy[j], in.qz[j]}, Vec3{in.ax[k], in.ay[k], in.az[k]});
-  const double L0 = in.rest_length[k];
-  const double f = in.stiffness_factor[k] / L0;
-  const BeamLoads l = beam_loads(d, L0, {f * in.EA, f * in.EI, f * in.GIc});
-  const bool intact = in.intact[k] != 0;
-  const bool brk = breaks(d, L0, in.bending_factor, in.eps_crit);
+/// Lane c of a set of load lanes (BeamChunk, BeamChunkDamping) = loads l (BeamLoads,
+/// BondDampingLoads), or += them.
+template <class Loads, class Lanes>
+[[gnu::always_inline]] inline void store_loads(const Loads& l, int c, Lanes& out) {
   out.fx[c] = l.force_i.x;
   out.fy[c] = l.force_i.y;
   out.fz[c] = l.force_i.z;
@@ -106,9 +99,40 @@ namespace {
   out.tjx[c] = l.torque_j.x;
   out.tjy[c] = l.torque_j.y;
   out.tjz[c] = l.torque_j.z;
+}
+template <class Loads, class Lanes>
+[[gnu::always_inline]] inline void add_loads(const Loads& l, int c, Lanes& out) {
+  out.fx[c] += l.force_i.x;
+  out.fy[c] += l.force_i.y;
+  out.fz[c] += l.force_i.z;
+  out.tix[c] += l.torque_i.x;
+  out.tiy[c] += l.torque_i.y;
+  out.tiz[c] += l.torque_i.z;
+  out.tjx[c] += l.torque_j.x;
+  out.tjy[c] += l.torque_j.y;
+  out.tjz[c] += l.torque_j.z;
+}
+
+/// Lane c's loads and state from its deformation: what every way of reading a lane shares.
+[[gnu::always_inline]] inline void loads_and_state(const BeamChunkInput& in, const BeamDeformation& d,
+                                                   double L0, double stiffness_factor, bool intact,
+                                                   int c, BeamChunk& out) {
+  const double f = stiffness_factor / L0;
+  const BeamLoads l = beam_loads(d, L0, {f * in.EA, f * in.EI, f * in.GIc});
+  const bool brk = breaks(d, L0, in.bending_factor, in.eps_crit);
+  store_loads(l, c, out);
   // 0 / 1 / 2 as arithmetic, not a branch: a branch would guard the fracture test's division,
   // which may trap, and that blocks if-conversion (and so vectorization).
   out.state[c] = static_cast<std::int32_t>(intact) * (1 + static_cast<std::int32_t>(brk));
+}
+
+[[gnu::always_inline]] inline void lane(const BeamChunkInput& in, std::size_t k, int c,
+                                        const ChordLanes& ch, BeamChunk& out) {
+  const std::uint32_t i = in.bi[k], j = in.bj[k];
+  const BeamDeformation d = beam_deformation_from_root(
+      Vec3{ch.dx[c], ch.dy[c], ch.dz[c]}, ch.root[c], Quat{in.qw[i], in.qx[i], in.qy[i], in.qz[i]},
+      Quat{in.qw[j], in.qx[j], in.qy[j], in.qz[j]}, Vec3{in.ax[k], in.ay[k], in.az[k]});
+  loads_and_state(in, d, in.rest_length[k], in.stiffness_factor[k], in.intact[k] != 0, c, out);
 }
 
 /// Adds lane c's bond damping loads to its totals and keeps them apart in `dmp`.
@@ -122,24 +146,8 @@ namespace {
       Vec3{in.wx[i], in.wy[i], in.wz[i]}, Vec3{in.wx[j], in.wy[j], in.wz[j]},
       bond_damping_coefficient(in.bond_damping_per_s, in.inv_mass[i], in.inv_mass[j]),
       bond_damping_coefficient(in.bond_damping_per_s, in.inv_inertia[i], in.inv_inertia[j]));
-  dmp.fx[c] = l.force_i.x;
-  dmp.fy[c] = l.force_i.y;
-  dmp.fz[c] = l.force_i.z;
-  dmp.tix[c] = l.torque_i.x;
-  dmp.tiy[c] = l.torque_i.y;
-  dmp.tiz[c] = l.torque_i.z;
-  dmp.tjx[c] = l.torque_j.x;
-  dmp.tjy[c] = l.torque_j.y;
-  dmp.tjz[c] = l.torque_j.z;
-  out.fx[c] += l.force_i.x;
-  out.fy[c] += l.force_i.y;
-  out.fz[c] += l.force_i.z;
-  out.tix[c] += l.torque_i.x;
-  out.tiy[c] += l.torque_i.y;
-  out.tiz[c] += l.torque_i.z;
-  out.tjx[c] += l.torque_j.x;
-  out.tjy[c] += l.torque_j.y;
-  out.tjz[c] += l.torque_j.z;
+  store_loads(l, c, dmp);
+  add_loads(l, c, out);
 }
 
 /// In-place square roots of lanes [0, count): the packed instruction is correctly rounded, so
@@ -160,21 +168,7 @@ namespace {
   const BeamDeformation d = beam_deformation_from_root(
       Vec3{g.dx[c], g.dy[c], g.dz[c]}, g.root[c], Quat{g.qiw[c], g.qix[c], g.qiy[c], g.qiz[c]},
       Quat{g.qjw[c], g.qjx[c], g.qjy[c], g.qjz[c]}, Vec3{r.ax[c], r.ay[c], r.az[c]});
-  const double L0 = r.L0[c];
-  const double f = r.factor[c] / L0;
-  const BeamLoads l = beam_loads(d, L0, {f * in.EA, f * in.EI, f * in.GIc});
-  const bool intact = r.intact[c] != 0;
-  const bool brk = breaks(d, L0, in.bending_factor, in.eps_crit);
-  out.fx[c] = l.force_i.x;
-  out.fy[c] = l.force_i.y;
-  out.fz[c] = l.force_i.z;
-  out.tix[c] = l.torque_i.x;
-  out.tiy[c] = l.torque_i.y;
-  out.tiz[c] = l.torque_i.z;
-  out.tjx[c] = l.torque_j.x;
-  out.tjy[c] = l.torque_j.y;
-  out.tjz[c] = l.torque_j.z;
-  out.state[c] = static_cast<std::int32_t>(intact) * (1 + static_cast<std::int32_t>(brk));
+  loads_and_state(in, d, r.L0[c], r.factor[c], r.intact[c] != 0, c, out);
 }
 
 /// Gathers the particle data of beams id(c) into `g`, then computes the lanes.
