@@ -48,8 +48,8 @@ std::vector<std::string> LocalExecutor::command(const JobRecord& job, const nloh
   argv.insert(argv.end(), {options_.binary.string(), "run", (dir / "spec.json").string(), "--out",
                            spool_.run_dir(job.id).string(), "--quiet", "--no-snapshots"});
   // A re-queued job continues from the checkpoint its stopped run left (run.checkpoint_every_us,
-  // or the one written on SIGTERM); checkpoints need one process.
-  if (r.ranks == 1) argv.push_back("--resume");
+  // or the one written when it was stopped), on any number of ranks.
+  argv.push_back("--resume");
   if (const int t = r.threads(threads); t > 0) {
     argv.push_back("--threads");
     argv.push_back(std::to_string(t));
@@ -108,7 +108,9 @@ ExecutionOutcome LocalExecutor::run(const JobRecord& job, const ExecutionContext
       child.signal(SIGUSR1);  // brisance run: cancel without a checkpoint, partial result
       ending.cancel_sent = true;
     } else if (!asked && ctx.stop && ctx.stop->load()) {
-      child.signal(SIGTERM);
+      // mpirun kills its ranks a second after forwarding SIGTERM, before they can write the
+      // checkpoint; SIGUSR2 it forwards and waits, and brisance stops on it as on SIGTERM.
+      child.signal(job_resources(spec).ranks > 1 ? SIGUSR2 : SIGTERM);
       ending.stop_sent = true;
     }
     if (!asked && (ending.cancel_sent || ending.stop_sent)) asked_at = Clock::now();

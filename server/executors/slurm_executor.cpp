@@ -130,8 +130,9 @@ std::string SlurmExecutor::submit(const JobRecord& job, const nlohmann::json& sp
   in.partition = options_.partition;
   in.sbatch_args = options_.sbatch_args;
   in.srun_args = options_.srun_args;
-  // A Slurm requeue (preemption, node failure) or a resubmission continues from the checkpoint.
-  if (res.ranks == 1) in.run_args.push_back("--resume");
+  // A Slurm requeue (preemption, node failure) or a resubmission continues from the checkpoint,
+  // on any number of ranks.
+  in.run_args.push_back("--resume");
   if (spec.contains("/limits/memory_fraction"_json_pointer))
     in.memory_fraction = spec["limits"]["memory_fraction"].get<double>();
   const auto script = spool_.job_dir(job.id) / "run.sh";

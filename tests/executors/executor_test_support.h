@@ -3,6 +3,7 @@
 // a context whose cancel/stop flags a test sets.
 #include <atomic>
 #include <filesystem>
+#include <fstream>
 #include <mutex>
 #include <random>
 #include <string>
@@ -54,6 +55,12 @@ inline nlohmann::json box_job(const std::string& name, double size_mm, double t_
                      {"particle_diameter_mm", 0.1}, {"packing", "fcc"}}},
           {"load", {{"kind", "expansion"}, {"strain_rate_per_s", 3000.0}}},
           {"run", {{"t_end_us", t_end_us}, {"progress_interval_s", 0.1}}}};
+}
+
+/// A JSON file's document; null when the file is missing or not JSON (yet).
+inline nlohmann::json read_json(const std::filesystem::path& f) {
+  std::ifstream in(f);
+  return in ? nlohmann::json::parse(in, nullptr, false) : nlohmann::json();
 }
 
 /// Flags and callbacks a test drives; counts progress reports and records the stored handle.

@@ -144,6 +144,50 @@ TEST(LocalExecutor, RanksRunUnderMpirunToTheBitsOfOneProcess) {
             << split.result["state_hash"] << "\n";
 }
 
+TEST(LocalExecutor, AStoppedRankedJobResumesOnItsRanksToTheBitsOfOneProcess) {
+  if (!runs_mpi(BRISANCE_BINARY)) GTEST_SKIP() << BRISANCE_BINARY << " is built without MPI";
+  ScratchDir d;
+  LocalExecutorOptions o = options(d);
+  o.stop_kill_after_s = 60;  // the ranks' checkpoint, not the kill, must end the stopped run
+  LocalExecutor ex(o);
+  json job = box_job("ranks-stop", 2.2, 4.0);
+  job["run"]["progress_interval_s"] = 0.05;
+  TestContext one;
+  const ExecutionOutcome single = ex.run(claimed(80, job), one.make());
+  ASSERT_EQ(kind_name(single.kind), std::string("succeeded")) << single.reason;
+
+  job["resources"] = {{"ranks", 2}, {"threads_per_rank", 1}};
+  const JobRecord ranked = claimed(81, job);
+  TestContext tc;
+  const ExecutionOutcome stopped = run_async(ex, ranked, tc, [&] {
+    ASSERT_TRUE(wait_until([&] {
+      std::lock_guard lock(tc.mutex);
+      return !tc.progress.empty() && tc.progress.back().step > 0;
+    }, 300)) << "no stepping progress";
+    tc.stop = tc.halt = true;
+  });
+  ASSERT_EQ(kind_name(stopped.kind), std::string("requeue")) << stopped.reason;
+  const auto run_dir = d.path / "spool" / "job-81" / "run";
+  const json progress = read_json(run_dir / "progress.json");
+  // "interrupted" is written by rank 0 after the checkpoint; mpirun's kill would leave "running".
+  EXPECT_EQ(progress.value("status", ""), "interrupted") << progress.dump();
+  ASSERT_TRUE(progress["checkpoint"].is_object()) << progress.dump();
+  const auto step = progress["checkpoint"].value("step", std::uint64_t{0});
+  ASSERT_GT(step, 0u);
+
+  TestContext again;
+  const ExecutionOutcome resumed = ex.run(ranked, again.make());
+  ASSERT_EQ(kind_name(resumed.kind), std::string("succeeded")) << resumed.reason;
+  EXPECT_EQ(resumed.result["state_hash"], single.result["state_hash"]);
+  std::ifstream log_file(run_dir / "log.txt");
+  std::stringstream log;
+  log << log_file.rdbuf();
+  EXPECT_NE(log.str().find("resuming replica 1/1 at step " + std::to_string(step)), std::string::npos)
+      << "the re-run started over instead of continuing:\n" << log.str();
+  std::cout << "[ranks stop] stopped at step " << step << ", resumed on 2 ranks to "
+            << resumed.result["state_hash"] << " (one process " << single.result["state_hash"] << ")\n";
+}
+
 struct Ending {
   const char* name;
   Kind kind;

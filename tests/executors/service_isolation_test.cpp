@@ -133,11 +133,6 @@ TEST(ServiceIsolation, SigtermStopsAChildThatIgnoresItWithinTheGrace) {
 }
 
 
-json read_json(const std::filesystem::path& f) {
-  std::ifstream in(f);
-  return in ? json::parse(in, nullptr, false) : json();
-}
-
 /// Runs a job under a service, ends that service (`machine_crash`: service and child killed at
 /// once, so only the scheduled checkpoint survives; else SIGTERM, so the child writes one more),
 /// restarts it, and checks the job continues from the checkpoint to the uninterrupted bits.
