@@ -72,7 +72,9 @@ def keep_ns(ident, a, hashes):
                  ident, lines)
 
 
-def level_row(p0, dirs):
+def level_row(p0, dirs, keep=True):
+    """Table IV's row for the packings in dirs (None when one of them did not succeed); keep:
+    also write the summed n(s) and the regression's line for the charts."""
     sizes_volumes, largest, wall, hashes, particles, loads = [], [], 0.0, [], None, []
     for d in dirs:
         res = json.load(open(os.path.join(d, "result.json")))
@@ -103,7 +105,8 @@ def level_row(p0, dirs):
         os.unlink(path)
     fr = a["estimators"]["fines_regression"]
     w = fr.get("weighted", {})
-    keep_ns("cube_p0_%g" % p0, a, " ".join(hashes))
+    if keep:
+        keep_ns("cube_p0_%g" % p0, a, " ".join(hashes))
     counts = {}
     for s, _ in sizes_volumes:
         counts[s] = counts.get(s, 0) + 1
@@ -112,6 +115,7 @@ def level_row(p0, dirs):
     diff = alpha - pa if isinstance(alpha, float) and pa != "" else ""
     return {
         "p0": p0, "packings": len(dirs), "particles_per_cube": particles,
+        "fines_status": fr.get("status"), "fines_reason": fr.get("reason", ""),
         "fines_alpha": r4(alpha), "fines_alpha_err": r4(fr.get("alpha_err")),
         "fines_s_f": r4(fr.get("s_f")), "fines_s_f_err": r4(fr.get("s_f_err")),
         "fines_cutoff": fr.get("cutoff"), "fines_s_range": "%g-%g" % tuple(fr.get("s_range", [0, 0])),
@@ -149,7 +153,7 @@ def main():
         if row:
             rows.append(row)
     with open(out, "w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=FIELDS)
+        w = csv.DictWriter(f, fieldnames=FIELDS, extrasaction="ignore")
         w.writeheader()
         w.writerows(rows)
     for r in rows:

@@ -1,10 +1,10 @@
 #!/usr/bin/python3
 """Draws every speed-vs-accuracy CSV present in this folder (or the folder given) as SVG + PNG.
 
-  crack_resolution.csv -> crack_resolution.svg  (a) resolution sweep on the crack cube
   dt_sweep.csv         -> dt_sweep.svg          (b) time-step sweep on the elastic wave bar
   threads.csv          -> threads.svg           (c) thread scaling of a full step
-A CSV that is absent is skipped with a message. Needs Debian's python3-matplotlib (run with
+(The resolution sweeps of the seed's figures are accuracy_plot.py's.) A CSV that is absent is
+skipped with a message. Needs Debian's python3-matplotlib (run with
 /usr/bin/python3; the pyenv python cannot see Debian packages).
 """
 import csv
@@ -39,32 +39,6 @@ def save(fig, folder, stem):
                     metadata={"Date": None} if ext == "svg" else None)
     plt.close(fig)
     print(f"wrote {stem}.svg, {stem}.png")
-
-
-def plot_crack(rows, folder):
-    fig, ax = plt.subplots(1, 2, figsize=(9, 3.6))
-    wall = [num(r, "wall_s") for r in rows]
-    # |α − 5/3|, from α itself when the error column is empty.
-    err = [abs(num(r, "alpha_error_vs_5_3")) if not math.isnan(num(r, "alpha_error_vs_5_3"))
-           else abs(abs(num(r, "alpha")) - 5 / 3) for r in rows]
-    aerr = [num(r, "alpha_err") for r in rows]
-    sf = [num(r, "s_f") for r in rows]
-    sferr = [num(r, "s_f_err") for r in rows]
-    # matplotlib refuses an error column with no finite value (fits without standard errors).
-    finite = lambda v: v if any(not math.isnan(x) for x in v) else None
-    ax[0].errorbar(wall, err, yerr=finite(aerr), fmt="o-", capsize=3)
-    ax[0].set(xscale="log", xlabel="wall time [s]", ylabel="|α − 5/3| (fines exponent)",
-              title="(a) crack cube: fines exponent vs cost")
-    ax[1].errorbar(wall, sf, yerr=finite(sferr), fmt="s-", capsize=3, color="C1")
-    ax[1].set(xscale="log", xlabel="wall time [s]", ylabel="s_f [particles]",
-              title="(a) crack cube: fines cut-off s_f vs cost")
-    for r, x, y0, y1 in zip(rows, wall, err, sf):
-        label = f"d={r['particle_diameter_mm']} mm\n{int(num(r, 'particles')):,} p"
-        ax[0].annotate(label, (x, y0), textcoords="offset points", xytext=(4, 4), fontsize=7)
-        ax[1].annotate(label, (x, y1), textcoords="offset points", xytext=(4, 4), fontsize=7)
-    for a in ax:
-        a.grid(True, which="both", alpha=0.3)
-    save(fig, folder, "crack_resolution")
 
 
 def plot_dt(rows, folder):
@@ -134,8 +108,7 @@ def plot_threads(rows, folder):
 
 def main():
     folder = sys.argv[1] if len(sys.argv) > 1 else os.path.dirname(os.path.abspath(__file__))
-    for stem, fn in (("crack_resolution", plot_crack), ("dt_sweep", plot_dt),
-                     ("threads", plot_threads)):
+    for stem, fn in (("dt_sweep", plot_dt), ("threads", plot_threads)):
         path = os.path.join(folder, stem + ".csv")
         if not os.path.exists(path):
             print(f"skip {stem}: no {path}")

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# Regenerates (b) the time-step sweep and (c) the thread scaling, then draws every CSV here
-# (including (a) crack_resolution.csv, written by the crack study, when present).
+# Regenerates (b) the time-step sweep and (c) the thread scaling, then draws them and the
+# resolution charts of the seed's figures (accuracy_runs.sh's CSVs, when present).
 #   bench/speed_accuracy/run_all.sh [BUILD_DIR]      (default: build)
 # Takes ~3–5 min on the idle 2-core machine (most of it the 1e6-particle thread scaling).
 set -euo pipefail
@@ -15,3 +15,4 @@ echo "uptime before: $(uptime)"
 "$driver" threads "$here/threads.csv" ${CELLS:-29 63}
 echo "uptime after: $(uptime)"
 /usr/bin/python3 "$here/plot.py" "$here"
+/usr/bin/python3 "$here/accuracy_plot.py" "$here"
