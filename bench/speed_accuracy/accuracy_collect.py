@@ -2,7 +2,8 @@
 """Speed against accuracy on the seed's own figures: the CSVs from accuracy_runs.sh's folders.
 
 usage: accuracy_collect.py RUNS_DIR      (writes resolution_crack_cube.csv and
-                                           resolution_cylinder.csv here)
+                                           resolution_cylinder.csv here, and prints their
+                                           summary tables in Markdown, as docs/speed.md has them)
 
 resolution_crack_cube.csv, one row per (particle diameter, dt_safety, packing): Paper IV Table IV
 at p0 = 0 (alpha = 1.694 +- 0.263) with Table IV's own estimator, the fines regression on the
@@ -226,6 +227,63 @@ def cylinder_rows(runs):
     return rows
 
 
+def fmt(v, spec="%.2f"):
+    try:
+        return spec % float(v)
+    except (TypeError, ValueError):
+        return str(v) if v not in (None, "") else "–"
+
+
+def cube_markdown(rows):
+    print("| d [mm] | dt_safety | particles | steps | CPU s (5 packings) | α, summed FSD ± 1σ | "
+          "\\|α − 1.694\\| | single packings: α (min – max) | \\|α − 1.694\\| (min – max) | "
+          "energy balance (max) | load |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|")
+    for r in rows:
+        if r["packing"] != "all":
+            continue
+        singles = [q for q in rows if q["packing"] != "all" and q["status"] == "ok" and
+                   q["particle_diameter_mm"] == r["particle_diameter_mm"] and
+                   q["dt_safety"] == r["dt_safety"]]
+        alphas = [q["fines_alpha"] for q in singles]
+        errs = [q["abs_error"] for q in singles]
+        est = ("%s ± %s" % (fmt(r.get("fines_alpha")), fmt(r.get("fines_alpha_err")))
+               if r["status"] == "ok" else r["status"])
+        err = fmt(r.get("abs_error")) + (" ✓" if r.get("within_thesis") else "")
+        print("| %g | %.1f | %s | %s | %s | %s | %s | %s – %s (%d/5 fitted) | %s – %s | %s %% | "
+              "%s–%s |" % (
+                  r["particle_diameter_mm"], r["dt_safety"], r["particles"], r["steps"],
+                  fmt(r["cpu_s"], "%.0f"), est, err, fmt(min(alphas, default="")),
+                  fmt(max(alphas, default="")), len(singles), fmt(min(errs, default="")),
+                  fmt(max(errs, default="")), fmt(100 * r["max_balance_error"], "%.3f")
+                  if r.get("max_balance_error") != "" else "–",
+                  fmt(r["load_start"], "%.1f"), fmt(r["load_end"], "%.1f")))
+
+
+def cylinder_markdown(rows):
+    print("| d / d₂ [mm] | dt_safety | particles | steps | CPU s a run | seeds | crushing % | "
+          "branching–merging % | boulders % | error [points] cr / bm / bo | energy balance (max) "
+          "| load |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|")
+    for r in rows:
+        if r["seed"] != "mean":
+            continue
+        seeds = [q for q in rows if q["seed"] != "mean" and q["status"] == "ok" and
+                 q["particle_diameter_mm"] == r["particle_diameter_mm"] and
+                 q["dt_safety"] == r["dt_safety"]]
+        cols = []
+        for k in TABLE2:
+            vals = [q[k] for q in seeds]
+            cols.append("%s (%s – %s)" % (fmt(r[k], "%.1f"), fmt(min(vals), "%.1f"),
+                                          fmt(max(vals), "%.1f")))
+        errs = " / ".join(fmt(r[k + "_error_pp"], "%+.1f") for k in TABLE2)
+        print("| %g / %g | %.1f | %s | %s | %s | %d | %s | %s | %s | %s | %s %% | %s–%s |" % (
+            r["particle_diameter_mm"], r["particle_diameter_2_mm"], r["dt_safety"],
+            fmt(r["particles"], "%.0f"), fmt(r["steps"], "%.0f"), fmt(r["cpu_s"], "%.0f"),
+            len(seeds), *cols, errs, fmt(100 * r["max_balance_error"], "%.2f"),
+            fmt(r["load_start"], "%.1f"), fmt(r["load_end"], "%.1f")))
+
+
 def write(name, fields, rows):
     with open(os.path.join(HERE, name), "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=fields, extrasaction="ignore")
@@ -237,8 +295,17 @@ def write(name, fields, rows):
 def main():
     if len(sys.argv) != 2 or sys.argv[1] in ("-h", "--help"):
         sys.exit(__doc__)
-    write("resolution_crack_cube.csv", CUBE_FIELDS, cube_rows(sys.argv[1]))
-    write("resolution_cylinder.csv", CYL_FIELDS, cylinder_rows(sys.argv[1]))
+    cube, cylinder = cube_rows(sys.argv[1]), cylinder_rows(sys.argv[1])
+    write("resolution_crack_cube.csv", CUBE_FIELDS, cube)
+    write("resolution_cylinder.csv", CYL_FIELDS, cylinder)
+    for r in cube + cylinder:
+        if r["status"] not in ("ok",):
+            print("not ok: %s" % {k: v for k, v in r.items() if k in (
+                "particle_diameter_mm", "dt_safety", "packing", "seed", "status", "reason")})
+    print()
+    cube_markdown(cube)
+    print()
+    cylinder_markdown(cylinder)
 
 
 if __name__ == "__main__":

@@ -84,7 +84,7 @@ def cube_panel(ax, rows):
         if p["status"] != "ok":
             fails.append((x, p["status"], label))
             continue
-        y = max(num(p, "abs_error"), 1e-3)
+        y = max(num(p, "abs_error"), 1e-3)  # an exact hit stays on the log axis
         kind = "resolution" if dt == DEFAULT_DT else "dt"
         series[kind].append((x, y, min(fitted, default=y), max(fitted, default=y), label,
                              len(fitted)))
@@ -116,7 +116,8 @@ def cube_panel(ax, rows):
     ax.set(xscale="log", yscale="log", xlabel="one-thread time of the 5 packings [CPU s]",
            ylabel="|α − 1.694|  (fines regression, summed FSD)",
            title="(a) crack cube, Paper IV Table IV at p0 = 0")
-    ax.set_ylim(1e-3 * 2, 3)
+    lows = [s[2] for kind in series.values() for s in kind] + [ALPHA_ERR]
+    ax.set_ylim(min(lows) / 2, 3)
     mark_failures(ax, fails, 2.2)
     ax.legend(fontsize=7, loc="lower left")
 
