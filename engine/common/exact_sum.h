@@ -27,7 +27,9 @@ class ExactSum {
 
   void add(double x);
   ExactSum& operator+=(double x) {
-    add(x);
+    // add(±0) changes nothing; testing here spares the call for the many zero terms (members
+    // without a touching pair in a contact pass).
+    if (x != 0) add(x);
     return *this;
   }
   ExactSum& operator+=(const ExactSum& o);

@@ -30,7 +30,7 @@ inline bool surely_apart(double dx, double dy, double dz, double r_sum) {
 }
 
 /// Load of the pair (i, j) on i; `touching` is false (and the load zero) when they do not overlap.
-inline PairLoad pair_load(const ParticleStore& p, const ContactParameters& c, std::uint32_t i,
+[[gnu::always_inline]] inline PairLoad pair_load(const ParticleStore& p, const ContactParameters& c, std::uint32_t i,
                           std::uint32_t j) {
   PairLoad out;
   const Vec3 d{p.px[j] - p.px[i], p.py[j] - p.py[i], p.pz[j] - p.pz[i]};
