@@ -43,13 +43,14 @@ CUBE_FIELDS = ["particle_diameter_mm", "dt_safety", "packing", "status", "reason
                "steps", "dt_s", "cpu_s", "wall_s", "scene_build_s", "max_balance_error",
                "fragments", "largest_mass_fraction", "fines_alpha", "fines_alpha_err",
                "fines_n_points", "fines_s_range", "abs_error", "within_thesis", "load_start",
-               "load_end", "state_hash"]
+               "load_end", "state_hash", "run_warnings"]
 CYL_FIELDS = ["particle_diameter_mm", "particle_diameter_2_mm", "dt_safety", "seed", "status",
               "reason", "particles", "steps", "dt_s", "cpu_s", "wall_s", "scene_build_s",
               "max_balance_error", "fragments", "largest_mass_fraction", "crushing",
               "branching_merging", "boulders", "crushing_error_pp", "branching_merging_error_pp",
               "boulders_error_pp", "max_abs_error_pp", "within_band", "r_max_mm", "n_screens",
-              "load_start", "load_end", "state_hash"]
+              "identified", "mpf_warnings",
+              "load_start", "load_end", "state_hash", "run_warnings"]
 
 
 def loads(run):
@@ -96,6 +97,8 @@ def run_columns(run):
         "fragments": (res.get("fragments") or {}).get("count", ""),
         "largest_mass_fraction": (res.get("fragments") or {}).get("largest_mass_fraction", ""),
         "load_start": lo, "load_end": hi, "state_hash": res.get("state_hash", ""),
+        # the run's warnings by their tag (e.g. "crushed zone": dt above that limit)
+        "run_warnings": "; ".join(w.split(":")[0] for w in res.get("warnings") or []),
     }
 
 
@@ -204,6 +207,11 @@ def cylinder_rows(runs):
                     row["within_band"] = row["max_abs_error_pp"] <= BAND_PP
                     row["r_max_mm"] = est.get("r_max_mm", "")
                     row["n_screens"] = est.get("n_screens", "")
+                    warnings = est.get("warnings") or []
+                    # Eq. 3 with f_bm at 0 and r_max at r_grain: the fractions stand, their
+                    # errors do not (the fit reports "not all identified: no errors")
+                    row["identified"] = not any("not all identified" in w for w in warnings)
+                    row["mpf_warnings"] = "; ".join(warnings)
                     groups.setdefault((d, dt), []).append(row)
         rows.append(row)
     for (d, dt), ok in sorted(groups.items()):
@@ -218,6 +226,7 @@ def cylinder_rows(runs):
             mean[k + "_error_pp"] = round(mean[k] - target, 2)
             errs.append(abs(mean[k] - target))
         mean["max_abs_error_pp"] = round(max(errs), 2)
+        mean["identified"] = all(r["identified"] for r in ok)
         mean["within_band"] = max(errs) <= BAND_PP
         mean["max_balance_error"] = max(r["max_balance_error"] for r in ok)
         mean["dt_s"] = ok[0]["dt_s"]

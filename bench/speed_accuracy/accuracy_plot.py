@@ -63,48 +63,72 @@ def mark_failures(ax, fails, y):
         seen.add(status)
 
 
+DT_MARK = {0.3: "s", 0.5: "o", 0.7: "D", 0.9: "^"}
+
+
+def dt_marker(dt):
+    return DT_MARK.get(round(dt, 1), "P")
+
+
+def draw_lines(ax, points, colour, label):
+    """points: {(d, dt): (x, y)}. Solid through the diameters at each dt_safety, dotted through
+    the dt_safety values at each diameter; every point with its dt_safety's marker."""
+    for solid, key in ((True, lambda k: k[1]), (False, lambda k: k[0])):
+        groups = {}
+        for k, xy in points.items():
+            groups.setdefault(key(k), []).append(xy)
+        for xys in groups.values():
+            if len(xys) > 1:
+                xys.sort()
+                ax.plot([p[0] for p in xys], [p[1] for p in xys], color=colour,
+                        ls="-" if solid else ":", lw=1.2 if solid else 1)
+    for (d, dt), (x, y) in points.items():
+        ax.plot([x], [y], marker=dt_marker(dt), color=colour, ms=5, ls="none",
+                mfc=colour if dt == DEFAULT_DT else "none")
+    ax.plot([], [], marker="o", color=colour, ls="-", label=label)
+
+
+def dt_legend(ax, dts):
+    for dt in sorted(dts):
+        ax.plot([], [], marker=dt_marker(dt), color="k", ls="none", ms=5,
+                mfc="k" if dt == DEFAULT_DT else "none", label="dt_safety %.1f" % dt)
+
+
 def cube_panel(ax, rows):
     levels = {}
     for r in rows:
         levels.setdefault((num(r, "particle_diameter_mm"), num(r, "dt_safety")), []).append(r)
-    fails, best = [], None
-    series = {"resolution": [], "dt": []}
-    for (d, dt), rs in sorted(levels.items(), key=lambda kv: (-kv[0][0], kv[0][1])):
+    fails, best, points, lows = [], None, {}, [ALPHA_ERR]
+    for (d, dt), rs in sorted(levels.items()):
         pooled = [r for r in rs if r["packing"] == "all"]
         singles = [r for r in rs if r["packing"] != "all"]
+        label = "d %g mm, dt %.1f" % (d, dt)
+        for r in singles:
+            if r["status"] not in ("ok", "missing", "running"):
+                fails.append((num(r, "cpu_s") * 5, r["status"], "%s s%s" % (label, r["packing"])))
         if not pooled:
             continue
         p = pooled[0]
         x = num(p, "cpu_s")
-        fitted = [num(r, "abs_error") for r in singles if r["status"] == "ok"]
-        label = ("d %g mm" % d) if dt == DEFAULT_DT else ("dt %.1f" % dt)
-        for r in singles:
-            if r["status"] not in ("ok", "missing", "running"):
-                fails.append((num(r, "cpu_s") * 5, r["status"], "%s s%s" % (label, r["packing"])))
         if p["status"] != "ok":
             fails.append((x, p["status"], label))
             continue
         y = max(num(p, "abs_error"), 1e-3)  # an exact hit stays on the log axis
-        kind = "resolution" if dt == DEFAULT_DT else "dt"
-        series[kind].append((x, y, min(fitted, default=y), max(fitted, default=y), label,
-                             len(fitted)))
+        points[(d, dt)] = (x, y)
+        fitted = [max(num(r, "abs_error"), 1e-3) for r in singles if r["status"] == "ok"]
+        if fitted:
+            ax.vlines(x, min(fitted), max(fitted), color="C0", alpha=0.35, lw=3)
+            lows.append(min(fitted))
+        if dt == DEFAULT_DT:
+            ax.annotate("%g mm" % d, (x, y), textcoords="offset points", xytext=(4, 4),
+                        fontsize=7, color="C0")
+        if len(fitted) < 5:
+            ax.annotate("%d/5 fitted" % len(fitted), (x, y), textcoords="offset points",
+                        xytext=(4, -9), fontsize=6, color="C3")
         if p["within_thesis"] == "True" and (best is None or x < best[0]):
             best = (x, y, label)
-    for kind, colour, marker, name in (("resolution", "C0", "o", "particle diameter (dt 0.5)"),
-                                       ("dt", "C1", "D", "dt_safety (d 0.1 mm)")):
-        pts = sorted(series[kind])
-        if kind == "dt":  # chain the dt points through the d = 0.1 mm resolution point
-            base = [s for s in series["resolution"] if s[4] == "d 0.1 mm"]
-            pts = sorted(base + pts)
-        if not pts:
-            continue
-        xs, ys = [s[0] for s in pts], [s[1] for s in pts]
-        ax.plot(xs, ys, marker=marker, color=colour, label=name, ms=5)
-        for x, y, lo, hi, label, n in pts:
-            if label and (kind == "resolution" or not label.startswith("d ")):
-                ax.vlines(x, lo, hi, color=colour, alpha=0.5, lw=3)
-                ax.annotate("%s (%d/5)" % (label, n), (x, y), textcoords="offset points",
-                            xytext=(4, 4), fontsize=7, color=colour)
+    draw_lines(ax, points, "C0", "summed FSD of 5 packings (bar: single packings)")
+    dt_legend(ax, {k[1] for k in points})
     ax.axhline(ALPHA_ERR, color="grey", ls="--", lw=1, label="Table IV's ±0.263")
     if best:
         ax.plot([best[0]], [best[1]], marker="*", ms=14, color="gold", mec="k", ls="none",
@@ -114,11 +138,10 @@ def cube_panel(ax, rows):
     else:
         print("crack cube: no setting within Table IV's 0.263")
     ax.set(xscale="log", yscale="log", xlabel="one-thread time of the 5 packings [CPU s]",
-           ylabel="|α − 1.694|  (fines regression, summed FSD)",
+           ylabel="|α − 1.694|  (fines regression)",
            title="(a) crack cube, Paper IV Table IV at p0 = 0")
-    lows = [s[2] for kind in series.values() for s in kind] + [ALPHA_ERR]
-    ax.set_ylim(min(lows) / 2, 3)
-    mark_failures(ax, fails, 2.2)
+    ax.set_ylim(min(lows) / 2, 4)
+    mark_failures(ax, fails, 3)
     ax.legend(fontsize=7, loc="lower left")
 
 
@@ -126,41 +149,35 @@ def cylinder_panel(ax, rows):
     fails, best = [], None
     groups = {}
     for r in rows:
-        key = (num(r, "particle_diameter_mm"), num(r, "dt_safety"))
-        groups.setdefault(key, []).append(r)
-    means = {k: [r for r in rs if r["seed"] == "mean"] for k, rs in groups.items()}
+        groups.setdefault((num(r, "particle_diameter_mm"), num(r, "dt_safety")), []).append(r)
+    means = {k: m[0] for k, rs in groups.items()
+             for m in [[r for r in rs if r["seed"] == "mean"]] if m}
     for (d, dt), rs in groups.items():
-        label = ("d %g mm" % d) if dt == DEFAULT_DT else ("d %g, dt %.1f" % (d, dt))
         for r in rs:
             if r["seed"] != "mean" and r["status"] not in ("ok", "missing", "running"):
-                fails.append((num(r, "cpu_s"), r["status"], "%s s%s" % (label, r["seed"])))
+                fails.append((num(r, "cpu_s"), r["status"], "d %g, dt %.1f s%s" % (d, dt, r["seed"])))
+    # Eq. 3's fit not identified (f_bm at its bound, no errors): said in the legend
+    unidentified = any(m["identified"] == "False" for m in means.values())
     for frac, name, colour in FRACTIONS:
-        for kind, marker, ls in (("resolution", "o", "-"), ("dt", "D", ":")):
-            pts = []
-            for (d, dt), m in means.items():
-                if not m or (kind == "resolution") != (dt == DEFAULT_DT):
-                    continue
-                seeds = [abs(num(r, frac + "_error_pp")) for r in groups[(d, dt)]
-                         if r["seed"] != "mean" and r["status"] == "ok"]
-                y = abs(num(m[0], frac + "_error_pp"))
-                pts.append((num(m[0], "cpu_s"), y, min(seeds), max(seeds), d, dt, len(seeds)))
-            if not pts:
-                continue
-            pts.sort()
-            ax.plot([p[0] for p in pts], [p[1] for p in pts], marker=marker, ls=ls, color=colour,
-                    ms=5, mfc=colour if kind == "resolution" else "none",
-                    label=name if kind == "resolution" else name + ", dt_safety")
-            for x, y, lo, hi, d, dt, n in pts:
-                ax.vlines(x, lo, hi, color=colour, alpha=0.4, lw=3)
-                if frac == "crushing":
-                    text = ("%g mm (%d)" % (d, n)) if kind == "resolution" else ("dt %.1f" % dt)
-                    ax.annotate(text, (x, 0), textcoords="offset points", xytext=(0, 3),
-                                ha="center", fontsize=7, color="k")
+        points = {}
+        for (d, dt), m in means.items():
+            seeds = [abs(num(r, frac + "_error_pp")) for r in groups[(d, dt)]
+                     if r["seed"] != "mean" and r["status"] == "ok"]
+            x, y = num(m, "cpu_s"), abs(num(m, frac + "_error_pp"))
+            points[(d, dt)] = (x, y)
+            ax.vlines(x, min(seeds), max(seeds), color=colour, alpha=0.35, lw=3)
+            if frac == "crushing" and dt == DEFAULT_DT:
+                ax.annotate("%g mm (%d)" % (d, len(seeds)), (x, 0), textcoords="offset points",
+                            xytext=(0, 3), ha="center", fontsize=7)
+        if frac == "branching_merging" and unidentified:
+            name += " (f_bm at its bound: fit not identified)"
+        draw_lines(ax, points, colour, name)
+    dt_legend(ax, {k[1] for k in means})
     for (d, dt), m in means.items():
-        if m and m[0]["within_band"] == "True":
-            x = num(m[0], "cpu_s")
+        if m["within_band"] == "True":
+            x = num(m, "cpu_s")
             if best is None or x < best[0]:
-                best = (x, num(m[0], "max_abs_error_pp"), d, dt)
+                best = (x, num(m, "max_abs_error_pp"), d, dt)
     ax.axhline(BAND_PP, color="grey", ls="--", lw=1, label="slow test's 12-point band")
     if best:
         ax.plot([best[0]], [best[1]], marker="*", ms=14, color="gold", mec="k", ls="none",
@@ -175,14 +192,14 @@ def cylinder_panel(ax, rows):
            ylabel="|fraction − Table 2|  [percentage points]",
            title="(b) lab cylinder, Paper III Table 2 at 85 MPa (mpf_eq3)")
     mark_failures(ax, fails, top)
-    ax.legend(fontsize=7, loc="center left")
+    ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1))
 
 
 def main():
     if len(sys.argv) > 2 or (len(sys.argv) == 2 and sys.argv[1] in ("-h", "--help")):
         sys.exit(__doc__)
     folder = sys.argv[1] if len(sys.argv) == 2 else os.path.dirname(os.path.abspath(__file__))
-    fig, ax = plt.subplots(1, 2, figsize=(11, 4.2))
+    fig, ax = plt.subplots(1, 2, figsize=(12.5, 4.4))
     for a, name, panel in ((ax[0], "resolution_crack_cube.csv", cube_panel),
                            (ax[1], "resolution_cylinder.csv", cylinder_panel)):
         path = os.path.join(folder, name)
