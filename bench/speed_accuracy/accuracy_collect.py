@@ -20,7 +20,8 @@ rows with seed "mean" average the seeds' fractions.
 
 status: ok, or the failure: diverged (the run failed; its error in `reason`), too_few_sizes
 (the estimator had too few fragment sizes or screens), fit_not_converged (any other estimator
-failure, or no error estimate), running (claimed, no result yet), missing (no result).
+failure, or no error estimate), missing (no result). Runs still in progress (claimed, no
+result yet) are left out and named on stderr.
 """
 import csv
 import glob
@@ -122,12 +123,13 @@ def cube_fit_row(dirs):
 
 
 def cube_rows(runs):
-    rows = []
-    for level in sorted(glob.glob(os.path.join(runs, "cube_d*"))):
+    rows, levels = [], []
+    for level in glob.glob(os.path.join(runs, "cube_d*")):
         m = re.fullmatch(r"cube_d([0-9.]+)(?:_dt([0-9.]+))?", os.path.basename(level))
-        if not m or not os.path.isdir(level):
-            continue
-        d, dt = float(m.group(1)), float(m.group(2) or DEFAULT_DT)
+        if m and os.path.isdir(level):
+            levels.append((float(m.group(2) or DEFAULT_DT), -float(m.group(1)), level))
+    for dt, minus_d, level in sorted(levels):  # by dt_safety, coarse to fine
+        d = -minus_d
         packings = sorted(glob.glob(os.path.join(level, "p0_0_s*[0-9]")),
                           key=lambda p: int(p.rsplit("s", 1)[1]))
         done, per = [], []
@@ -171,12 +173,14 @@ def cube_rows(runs):
 
 
 def cylinder_rows(runs):
-    rows, groups = [], {}
-    for run in sorted(glob.glob(os.path.join(runs, "cyl_d*_s*[0-9]"))):
+    rows, groups, found = [], {}, []
+    for run in glob.glob(os.path.join(runs, "cyl_d*_s*[0-9]")):
         m = re.fullmatch(r"cyl_d([0-9.]+)(?:_dt([0-9.]+))?_s([0-9]+)", os.path.basename(run))
-        if not m or not os.path.isdir(run):
-            continue
-        d, dt, seed = float(m.group(1)), float(m.group(2) or DEFAULT_DT), int(m.group(3))
+        if m and os.path.isdir(run):
+            found.append((float(m.group(2) or DEFAULT_DT), -float(m.group(1)), int(m.group(3)),
+                          run))
+    for dt, minus_d, seed, run in sorted(found):  # by dt_safety, coarse to fine, seed
+        d = -minus_d
         row = {"particle_diameter_mm": d, "particle_diameter_2_mm": 1.5 * d, "dt_safety": dt,
                "seed": seed}
         got = run_columns(run)
@@ -214,7 +218,7 @@ def cylinder_rows(runs):
                     row["mpf_warnings"] = "; ".join(warnings)
                     groups.setdefault((d, dt), []).append(row)
         rows.append(row)
-    for (d, dt), ok in sorted(groups.items()):
+    for (d, dt), ok in sorted(groups.items(), key=lambda kv: (kv[0][1], -kv[0][0])):
         mean = {"particle_diameter_mm": d, "particle_diameter_2_mm": 1.5 * d, "dt_safety": dt,
                 "seed": "mean", "status": "ok", "reason": "%d seeds" % len(ok)}
         for key in ("particles", "steps", "cpu_s", "wall_s", "scene_build_s", "fragments",
@@ -294,6 +298,11 @@ def cylinder_markdown(rows):
 
 
 def write(name, fields, rows):
+    running = [r for r in rows if r.get("status") == "running"]
+    for r in running:
+        print("still running, left out: %s" % {k: v for k, v in r.items() if k in (
+            "particle_diameter_mm", "dt_safety", "packing", "seed")}, file=sys.stderr)
+    rows = [r for r in rows if r.get("status") != "running"]
     with open(os.path.join(HERE, name), "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=fields, extrasaction="ignore")
         w.writeheader()

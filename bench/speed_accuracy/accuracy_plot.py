@@ -77,11 +77,13 @@ def draw_lines(ax, points, colour, label):
         groups = {}
         for k, xy in points.items():
             groups.setdefault(key(k), []).append(xy)
-        for xys in groups.values():
+        for value, xys in groups.items():
             if len(xys) > 1:
                 xys.sort()
+                main = solid and value == DEFAULT_DT  # the default step's resolution line
                 ax.plot([p[0] for p in xys], [p[1] for p in xys], color=colour,
-                        ls="-" if solid else ":", lw=1.2 if solid else 1)
+                        ls="-" if solid else ":", lw=1.4 if main else 0.9,
+                        alpha=1 if main or not solid else 0.5)
     for (d, dt), (x, y) in points.items():
         ax.plot([x], [y], marker=dt_marker(dt), color=colour, ms=5, ls="none",
                 mfc=colour if dt == DEFAULT_DT else "none")
