@@ -20,7 +20,8 @@ rows with seed "mean" average the seeds' fractions.
 
 status: ok, or the failure: diverged (the run failed; its error in `reason`), too_few_sizes
 (the estimator had too few fragment sizes or screens), fit_not_converged (any other estimator
-failure, or no error estimate), running (claimed, no result yet), missing (no result).
+failure, or no error estimate), missing (no result). Runs still in progress (claimed, no
+result yet) are left out and named on stderr.
 """
 import csv
 import glob
@@ -43,13 +44,14 @@ CUBE_FIELDS = ["particle_diameter_mm", "dt_safety", "packing", "status", "reason
                "steps", "dt_s", "cpu_s", "wall_s", "scene_build_s", "max_balance_error",
                "fragments", "largest_mass_fraction", "fines_alpha", "fines_alpha_err",
                "fines_n_points", "fines_s_range", "abs_error", "within_thesis", "load_start",
-               "load_end", "state_hash"]
+               "load_end", "state_hash", "run_warnings"]
 CYL_FIELDS = ["particle_diameter_mm", "particle_diameter_2_mm", "dt_safety", "seed", "status",
               "reason", "particles", "steps", "dt_s", "cpu_s", "wall_s", "scene_build_s",
               "max_balance_error", "fragments", "largest_mass_fraction", "crushing",
               "branching_merging", "boulders", "crushing_error_pp", "branching_merging_error_pp",
               "boulders_error_pp", "max_abs_error_pp", "within_band", "r_max_mm", "n_screens",
-              "load_start", "load_end", "state_hash"]
+              "identified", "mpf_warnings",
+              "load_start", "load_end", "state_hash", "run_warnings"]
 
 
 def loads(run):
@@ -96,6 +98,8 @@ def run_columns(run):
         "fragments": (res.get("fragments") or {}).get("count", ""),
         "largest_mass_fraction": (res.get("fragments") or {}).get("largest_mass_fraction", ""),
         "load_start": lo, "load_end": hi, "state_hash": res.get("state_hash", ""),
+        # the run's warnings by their tag (e.g. "crushed zone": dt above that limit)
+        "run_warnings": "; ".join(w.split(":")[0] for w in res.get("warnings") or []),
     }
 
 
@@ -119,12 +123,13 @@ def cube_fit_row(dirs):
 
 
 def cube_rows(runs):
-    rows = []
-    for level in sorted(glob.glob(os.path.join(runs, "cube_d*"))):
+    rows, levels = [], []
+    for level in glob.glob(os.path.join(runs, "cube_d*")):
         m = re.fullmatch(r"cube_d([0-9.]+)(?:_dt([0-9.]+))?", os.path.basename(level))
-        if not m or not os.path.isdir(level):
-            continue
-        d, dt = float(m.group(1)), float(m.group(2) or DEFAULT_DT)
+        if m and os.path.isdir(level):
+            levels.append((float(m.group(2) or DEFAULT_DT), -float(m.group(1)), level))
+    for dt, minus_d, level in sorted(levels):  # by dt_safety, coarse to fine
+        d = -minus_d
         packings = sorted(glob.glob(os.path.join(level, "p0_0_s*[0-9]")),
                           key=lambda p: int(p.rsplit("s", 1)[1]))
         done, per = [], []
@@ -168,12 +173,14 @@ def cube_rows(runs):
 
 
 def cylinder_rows(runs):
-    rows, groups = [], {}
-    for run in sorted(glob.glob(os.path.join(runs, "cyl_d*_s*[0-9]"))):
+    rows, groups, found = [], {}, []
+    for run in glob.glob(os.path.join(runs, "cyl_d*_s*[0-9]")):
         m = re.fullmatch(r"cyl_d([0-9.]+)(?:_dt([0-9.]+))?_s([0-9]+)", os.path.basename(run))
-        if not m or not os.path.isdir(run):
-            continue
-        d, dt, seed = float(m.group(1)), float(m.group(2) or DEFAULT_DT), int(m.group(3))
+        if m and os.path.isdir(run):
+            found.append((float(m.group(2) or DEFAULT_DT), -float(m.group(1)), int(m.group(3)),
+                          run))
+    for dt, minus_d, seed, run in sorted(found):  # by dt_safety, coarse to fine, seed
+        d = -minus_d
         row = {"particle_diameter_mm": d, "particle_diameter_2_mm": 1.5 * d, "dt_safety": dt,
                "seed": seed}
         got = run_columns(run)
@@ -204,9 +211,14 @@ def cylinder_rows(runs):
                     row["within_band"] = row["max_abs_error_pp"] <= BAND_PP
                     row["r_max_mm"] = est.get("r_max_mm", "")
                     row["n_screens"] = est.get("n_screens", "")
+                    warnings = est.get("warnings") or []
+                    # Eq. 3 with f_bm at 0 and r_max at r_grain: the fractions stand, their
+                    # errors do not (the fit reports "not all identified: no errors")
+                    row["identified"] = not any("not all identified" in w for w in warnings)
+                    row["mpf_warnings"] = "; ".join(warnings)
                     groups.setdefault((d, dt), []).append(row)
         rows.append(row)
-    for (d, dt), ok in sorted(groups.items()):
+    for (d, dt), ok in sorted(groups.items(), key=lambda kv: (kv[0][1], -kv[0][0])):
         mean = {"particle_diameter_mm": d, "particle_diameter_2_mm": 1.5 * d, "dt_safety": dt,
                 "seed": "mean", "status": "ok", "reason": "%d seeds" % len(ok)}
         for key in ("particles", "steps", "cpu_s", "wall_s", "scene_build_s", "fragments",
@@ -218,6 +230,7 @@ def cylinder_rows(runs):
             mean[k + "_error_pp"] = round(mean[k] - target, 2)
             errs.append(abs(mean[k] - target))
         mean["max_abs_error_pp"] = round(max(errs), 2)
+        mean["identified"] = all(r["identified"] for r in ok)
         mean["within_band"] = max(errs) <= BAND_PP
         mean["max_balance_error"] = max(r["max_balance_error"] for r in ok)
         mean["dt_s"] = ok[0]["dt_s"]
@@ -285,6 +298,11 @@ def cylinder_markdown(rows):
 
 
 def write(name, fields, rows):
+    running = [r for r in rows if r.get("status") == "running"]
+    for r in running:
+        print("still running, left out: %s" % {k: v for k, v in r.items() if k in (
+            "particle_diameter_mm", "dt_safety", "packing", "seed")}, file=sys.stderr)
+    rows = [r for r in rows if r.get("status") != "running"]
     with open(os.path.join(HERE, name), "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=fields, extrasaction="ignore")
         w.writeheader()
