@@ -21,7 +21,8 @@ rows with seed "mean" average the seeds' fractions.
 status: ok, or the failure: diverged (the run failed; its error in `reason`), too_few_sizes
 (the estimator had too few fragment sizes or screens), fit_not_converged (any other estimator
 failure, or no error estimate), missing (no result). Runs still in progress (claimed, no
-result yet) are left out and named on stderr.
+result yet) are left out and named on stderr. BRISANCE names the executable whose `brisance fit`
+refits the fragments (default build/engine/brisance).
 """
 import csv
 import glob

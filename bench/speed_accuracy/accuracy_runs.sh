@@ -4,17 +4,18 @@
 # time and the sweep can share a machine.
 #   bench/speed_accuracy/accuracy_runs.sh RUNS_DIR
 # - crack cube (Paper IV Table IV at p0 = 0): examples/crack_cube.json at each CUBE_D
-#   (scene.particle_diameter_mm, default "0.15 0.12 0.1 0.09 0.08"), via
+#   (scene.particle_diameter_mm, default "0.15 0.12 0.1 0.09 0.08 0.07"), via
 #   bench/calibration/crack_cube_runs.sh into RUNS_DIR/cube_d<D>/p0_0_s<seed>/, and at each
-#   CUBE_DT entry D:DT_SAFETY (default none, e.g. "0.1:0.7 0.1:0.9") into
+#   CUBE_DT entry D:DT_SAFETY (default dt 0.7 at 0.15 … 0.08 mm and 0.9 at 0.1 mm) into
 #   RUNS_DIR/cube_d<D>_dt<DT>/p0_0_s<seed>/;
 # - lab cylinder (Paper III Table 2 at 85 MPa, the calibrated trial s5f-85 of
-#   docs/calibration.md): examples/cylinder_blast.json at each CYL_D (mm, default "4 3 2"; the
-#   second diameter 1.5 D as Paper III's 2/3 mm) into RUNS_DIR/cyl_d<D>_s<seed>/, and at each
-#   CYL_DT entry D:DT_SAFETY (default none, e.g. "3:0.7 3:0.9") into
+#   docs/calibration.md): examples/cylinder_blast.json at each CYL_D (mm, default "4 3 2 1.5";
+#   the second diameter 1.5 D as Paper III's 2/3 mm) into RUNS_DIR/cyl_d<D>_s<seed>/, and at
+#   each CYL_DT entry D:DT_SAFETY (default "3:0.7 3:0.9 2:0.7 2:0.9") into
 #   RUNS_DIR/cyl_d<D>_dt<DT>_s<seed>/.
+# The defaults are the runs of docs/speed.md, "Speed against accuracy": about 3200 CPU s.
 # Environment: SEEDS ("1 2 3 4 5"), FIRST (cylinder runs D:SEED started before everything else,
-# default "2:1": the expensive ones early), JOBS (2), NICE (19), BRISANCE (default
+# default "1.5:1": the most expensive one early), JOBS (2), NICE (19), BRISANCE (default
 # build/engine/brisance; copy it aside so that a rebuild cannot change it mid-sweep). The load
 # average at the start and end of each run goes to <run>.load, its CPU time (user and system
 # seconds, all processes of the run) to <run>.cpu. A run whose folder holds a
@@ -24,14 +25,14 @@
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 root=$(dirname "$(dirname "$here")")
-[[ $# -eq 1 && $1 != -h && $1 != --help ]] || { sed -n 2,26p "$0" | sed 's/^# \{0,1\}//'; exit 2; }
+[[ $# -eq 1 && $1 != -h && $1 != --help ]] || { sed -n 2,24p "$0" | sed 's/^# \{0,1\}//'; exit 2; }
 runs=$1
-CUBE_D=${CUBE_D-"0.15 0.12 0.1 0.09 0.08"}
-CYL_D=${CYL_D-"4 3 2"}
-CYL_DT=${CYL_DT-}
-CUBE_DT=${CUBE_DT-}
+CUBE_D=${CUBE_D-"0.15 0.12 0.1 0.09 0.08 0.07"}
+CUBE_DT=${CUBE_DT-"0.15:0.7 0.12:0.7 0.1:0.7 0.09:0.7 0.08:0.7 0.1:0.9"}
+CYL_D=${CYL_D-"4 3 2 1.5"}
+CYL_DT=${CYL_DT-"3:0.7 3:0.9 2:0.7 2:0.9"}
 SEEDS=${SEEDS:-"1 2 3 4 5"}
-FIRST=${FIRST-"2:1"}
+FIRST=${FIRST-"1.5:1"}
 export BRISANCE=${BRISANCE:-$root/build/engine/brisance} NICE=${NICE:-19} runs root here
 [[ -x $BRISANCE ]] || { echo "needs $BRISANCE (set BRISANCE)" >&2; exit 2; }
 mkdir -p "$runs"
