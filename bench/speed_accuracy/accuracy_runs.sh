@@ -13,7 +13,7 @@
 #   the second diameter 1.5 D as Paper III's 2/3 mm) into RUNS_DIR/cyl_d<D>_s<seed>/, and at
 #   each CYL_DT entry D:DT_SAFETY (default "3:0.7 3:0.9 2:0.7 2:0.9") into
 #   RUNS_DIR/cyl_d<D>_dt<DT>_s<seed>/.
-# The defaults are the runs of docs/speed.md, "Speed against accuracy": about 3200 CPU s.
+# The defaults are the runs of docs/speed.md, "Speed against accuracy": about 3100 CPU s.
 # Environment: SEEDS ("1 2 3 4 5"), FIRST (cylinder runs D:SEED started before everything else,
 # default "1.5:1": the most expensive one early), JOBS (2), NICE (19), BRISANCE (default
 # build/engine/brisance; copy it aside so that a rebuild cannot change it mid-sweep). The load
