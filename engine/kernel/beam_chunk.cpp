@@ -178,7 +178,10 @@ template <class BeamId>
   BeamLanes g;
   for (int c = 0; c < count; ++c) {
     const std::size_t k = id(c);
-    const std::uint32_t i = in.bi[k], j = in.bj[k];
+    std::uint32_t i = in.bi[k], j = in.bj[k];
+    // Kept scalar: GCC would vectorize this copy with emulated gathers whose index
+    // bookkeeping spills to the stack; an empty asm is opaque to the vectorizer.
+    asm("" : "+r"(i), "+r"(j));
     g.dx[c] = in.px[j] - in.px[i];
     g.dy[c] = in.py[j] - in.py[i];
     g.dz[c] = in.pz[j] - in.pz[i];
