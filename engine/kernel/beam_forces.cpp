@@ -154,12 +154,14 @@ BeamPassTotals beam_pass_impl(Model& m, const Adjacency& adj, bool allow_fractur
     const std::uint32_t* const i_of = bi;
     const std::uint32_t* const j_of = bj;
     std::uint32_t* const tg = tags;
-    std::fill(a.fx + p0, a.fx + p1, 0.0);
-    std::fill(a.fy + p0, a.fy + p1, 0.0);
-    std::fill(a.fz + p0, a.fz + p1, 0.0);
-    std::fill(a.tx + p0, a.tx + p1, 0.0);
-    std::fill(a.ty + p0, a.ty + p1, 0.0);
-    std::fill(a.tz + p0, a.tz + p1, 0.0);
+    // The block's sums are kept particle by particle (force and torque side by side), so a j
+    // end's six additions touch one cache line instead of six arrays' lines; copied to the
+    // store's arrays at the end of the block (same additions in the same order).
+    thread_local std::vector<double> block_loads;
+    const std::size_t span = p1 - p0;
+    if (block_loads.size() < 6 * span) block_loads.resize(6 * span);
+    double* const sum = block_loads.data();
+    std::fill(sum, sum + 6 * span, 0.0);
     if constexpr (kDamped) {
       for (double* v : {da.fx, da.fy, da.fz, da.tx, da.ty, da.tz}) std::fill(v + p0, v + p1, 0.0);
     }
@@ -171,8 +173,9 @@ BeamPassTotals beam_pass_impl(Model& m, const Adjacency& adj, bool allow_fractur
     double sfx = 0, sfy = 0, sfz = 0, stx = 0, sty = 0, stz = 0;
     double dfx = 0, dfy = 0, dfz = 0, dtx = 0, dty = 0, dtz = 0;
     auto flush = [&]() {
-      a.fx[run_i] += sfx; a.fy[run_i] += sfy; a.fz[run_i] += sfz;
-      a.tx[run_i] += stx; a.ty[run_i] += sty; a.tz[run_i] += stz;
+      double* const q = sum + 6 * (run_i - p0);
+      q[0] += sfx; q[1] += sfy; q[2] += sfz;
+      q[3] += stx; q[4] += sty; q[5] += stz;
       sfx = sfy = sfz = stx = sty = stz = 0;
       if constexpr (kDamped) {
         da.fx[run_i] += dfx; da.fy[run_i] += dfy; da.fz[run_i] += dfz;
@@ -180,7 +183,6 @@ BeamPassTotals beam_pass_impl(Model& m, const Adjacency& adj, bool allow_fractur
         dfx = dfy = dfz = dtx = dty = dtz = 0;
       }
     };
-    const std::size_t span = p1 - p0;
     std::uint32_t next_crossing = adj.crossing_offset[p0 / block];
     CrossingLoads* const hand = handed;
     const std::uint32_t* const slot = crossing_slot;
@@ -216,8 +218,9 @@ BeamPassTotals beam_pass_impl(Model& m, const Adjacency& adj, bool allow_fractur
           dtx += dm.tix[l]; dty += dm.tiy[l]; dtz += dm.tiz[l];
         }
         if (local) {
-          a.fx[j] -= ch.fx[l]; a.fy[j] -= ch.fy[l]; a.fz[j] -= ch.fz[l];
-          a.tx[j] += ch.tjx[l]; a.ty[j] += ch.tjy[l]; a.tz[j] += ch.tjz[l];
+          double* const q = sum + 6 * (j - p0);
+          q[0] -= ch.fx[l]; q[1] -= ch.fy[l]; q[2] -= ch.fz[l];
+          q[3] += ch.tjx[l]; q[4] += ch.tjy[l]; q[5] += ch.tjz[l];
           if constexpr (kDamped) {
             da.fx[j] -= dm.fx[l]; da.fy[j] -= dm.fy[l]; da.fz[j] -= dm.fz[l];
             da.tx[j] += dm.tjx[l]; da.ty[j] += dm.tjy[l]; da.tz[j] += dm.tjz[l];
@@ -226,6 +229,11 @@ BeamPassTotals beam_pass_impl(Model& m, const Adjacency& adj, bool allow_fractur
       }
     }
     flush();
+    for (std::size_t q = 0; q < span; ++q) {
+      const double* const r = sum + 6 * q;
+      a.fx[p0 + q] = r[0]; a.fy[p0 + q] = r[1]; a.fz[p0 + q] = r[2];
+      a.tx[p0 + q] = r[3]; a.ty[p0 + q] = r[4]; a.tz[p0 + q] = r[5];
+    }
     return s;
   };
   // Phase 2: beams whose j end is in this block and whose owner is not, computed again for j.
