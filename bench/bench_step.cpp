@@ -5,6 +5,9 @@
 #include <benchmark/benchmark.h>
 #include <omp.h>
 
+#include <map>
+#include <utility>
+
 #include "bench/bench_support.h"
 #include "engine/kernel/simulation.h"
 
@@ -12,9 +15,28 @@ namespace {
 
 using namespace brisance;
 
-void run_steps(benchmark::State& state, Model m, int threads) {
+/// A lattice and its time step, built once per process: Google Benchmark calls a case several
+/// times while it settles the iteration count, and a 10⁶ lattice with its Lanczos bound takes
+/// longer to build than the steps it times.
+struct Lattice {
+  Model model;
+  double dt_s;
+};
+const Lattice& lattice(int cells, bool broken) {
+  static std::map<std::pair<int, bool>, Lattice> built;
+  auto it = built.find({cells, broken});
+  if (it == built.end()) {
+    Model m = broken ? bench::broken_fcc(cells) : bench::intact_fcc(cells);
+    const double dt_s = bench::safe_dt_s(m);
+    it = built.emplace(std::pair{cells, broken}, Lattice{std::move(m), dt_s}).first;
+  }
+  return it->second;
+}
+
+void run_steps(benchmark::State& state, const Lattice& lattice, int threads) {
   omp_set_num_threads(threads);
-  Simulation sim(m, {.dt_s = bench::safe_dt_s(m)});
+  Model m = lattice.model;  // stepped below; the cached one stays as built
+  Simulation sim(m, {.dt_s = lattice.dt_s});
   sim.start();
   for (int s = 0; s < 5; ++s) sim.step();  // contact lists built, first breaks done
   const std::uint64_t broken0 = sim.broken_beams();
@@ -29,23 +51,24 @@ void run_steps(benchmark::State& state, Model m, int threads) {
 }
 
 void BM_StepIntactFcc(benchmark::State& state) {
-  run_steps(state, bench::intact_fcc(static_cast<int>(state.range(0))),
+  run_steps(state, lattice(static_cast<int>(state.range(0)), false),
             static_cast<int>(state.range(1)));
 }
 
 void BM_StepBroken30Fcc(benchmark::State& state) {
-  run_steps(state, bench::broken_fcc(static_cast<int>(state.range(0))),
+  run_steps(state, lattice(static_cast<int>(state.range(0)), true),
             static_cast<int>(state.range(1)));
 }
 
-// 29³ cells ≈ 1e5 particles, 63³ ≈ 1e6; 1 and 2 threads.
+// 29³ cells ≈ 1e5 particles, 63³ ≈ 1e6; 1 and 2 threads. Each case runs for at least 2 s unless
+// --benchmark_min_time says otherwise (run_main).
 BENCHMARK(BM_StepIntactFcc)
     ->Args({29, 1})->Args({29, 2})->Args({63, 1})->Args({63, 2})
-    ->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
+    ->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_StepBroken30Fcc)
     ->Args({29, 1})->Args({29, 2})->Args({63, 1})->Args({63, 2})
-    ->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
+    ->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 
-int main(int argc, char** argv) { return brisance::bench::run_main(argc, argv); }
+int main(int argc, char** argv) { return brisance::bench::run_main(argc, argv, 2.0); }

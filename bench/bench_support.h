@@ -177,8 +177,19 @@ inline double safe_dt_s(const Model& m, double safety = 0.5) {
 
 /// main() for the benchmark executables: measures the triad for 1 thread and for the maximum
 /// thread count before any case runs, and prints both in the report's context block.
-inline int run_main(int argc, char** argv) {
+/// `min_time_s` > 0 is the default minimum time per case, which --benchmark_min_time overrides
+/// (a case's own MinTime would override the flag instead).
+inline int run_main(int argc, char** argv, double min_time_s = 0) {
   const int max_threads = omp_get_max_threads();
+  std::vector<char*> args(argv, argv + argc);
+  std::string min_time_flag = "--benchmark_min_time=" + std::to_string(min_time_s);
+  const bool flag_given = std::any_of(args.begin(), args.end(), [](const char* a) {
+    return std::string(a).rfind("--benchmark_min_time", 0) == 0;
+  });
+  if (min_time_s > 0 && !flag_given) args.insert(args.begin() + 1, min_time_flag.data());
+  argc = static_cast<int>(args.size());
+  args.push_back(nullptr);
+  argv = args.data();
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   for (int t : {1, max_threads}) {
