@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "engine/common/error.h"
+#include "engine/kernel/leapfrog.h"
 #include "engine/kernel/parallel.h"
 
 namespace brisance {
@@ -112,30 +113,6 @@ inline HalfKickLosses half_kick(ParticleStore& p, const BondDampingSums* bond, s
   return lost;
 }
 
-/// exp(φ/2) as a unit quaternion. For the small angles of a time step (|φ| < 0.02 rad) the
-/// series of cos(|φ|/2) and sin(|φ|/2)/|φ| in |φ|², cut after the |φ|⁸ term (next term below
-/// 1e-20), replace the square root and the sincos call; larger angles take the exact form.
-inline Quat rotation_quat(const Vec3& phi) {
-  const double a2 = dot(phi, phi);
-  if (!(a2 < 4e-4)) return quat_from_rotation_vector(phi);
-  const double h2 = 0.25 * a2;  // (|φ|/2)²
-  const double c = 1 + h2 * (-1.0 / 2 + h2 * (1.0 / 24 + h2 * (-1.0 / 720 + h2 * (1.0 / 40320))));
-  const double s =
-      0.5 * (1 + h2 * (-1.0 / 6 + h2 * (1.0 / 120 + h2 * (-1.0 / 5040 + h2 * (1.0 / 362880)))));
-  return {c, s * phi.x, s * phi.y, s * phi.z};
-}
-
-inline void drift_particle(ParticleStore& p, std::size_t i, double dt) {
-  p.px[i] += dt * p.vx[i];
-  p.py[i] += dt * p.vy[i];
-  p.pz[i] += dt * p.vz[i];
-  const Vec3 w{p.wx[i], p.wy[i], p.wz[i]};
-  if (w.x == 0 && w.y == 0 && w.z == 0) return;
-  // World-frame angular velocity: q ← exp(Δt ω) ⊗ q, renormalized against drift.
-  const Quat q = normalized(rotation_quat(dt * w) * p.orientation(i));
-  p.set_orientation(i, q);
-}
-
 }  // namespace
 
 Simulation::KickSums Simulation::kick(double factor) {
@@ -152,16 +129,18 @@ Simulation::KickSums Simulation::kick(double factor) {
         if (bond)
           for (std::size_t i = b0; i < b1; ++i)
             lost += half_kick<true>(p, bond, i, h, g, c > 0, first);
-        else
+        else if (c > 0)
           for (std::size_t i = b0; i < b1; ++i)
             lost += half_kick<false>(p, bond, i, h, g, c > 0, first);
+        else
+          undamped_half_kicks(p, b0, b1, h);  // nothing lost: the sums stay zero
         return lost;
       });
 }
 
 Simulation::KickSums Simulation::kick_drift() {
-  // The first half kick and the drift in one sweep over the particle arrays (same arithmetic
-  // per particle as kick(+1) followed by drift(), so the same bits).
+  // The first half kick and the drift block by block, while the block's arrays are in cache
+  // (same arithmetic per particle as a kick followed by a drift, so the same bits).
   ParticleStore& p = model_.particles;
   const double dt = settings_.dt_s, h = 0.5 * dt;
   const double c = model_.material.damping_per_s;
@@ -170,17 +149,15 @@ Simulation::KickSums Simulation::kick_drift() {
   return blocked_reduce_in<KickSums, KickLosses>(
       model_.owned_begin(), model_.owned_end(), [&](std::size_t b0, std::size_t b1) {
         KickLosses lost;
-        if (bond) {
-          for (std::size_t i = b0; i < b1; ++i) {
-            lost += half_kick<true>(p, bond, i, h, g, c > 0, true);
-            drift_particle(p, i, dt);
-          }
-        } else {
-          for (std::size_t i = b0; i < b1; ++i) {
-            lost += half_kick<false>(p, bond, i, h, g, c > 0, true);
-            drift_particle(p, i, dt);
-          }
-        }
+        if (bond)
+          for (std::size_t i = b0; i < b1; ++i) lost += half_kick<true>(p, bond, i, h, g, c > 0, true);
+        else if (c > 0)
+          for (std::size_t i = b0; i < b1; ++i) lost += half_kick<false>(p, bond, i, h, g, c > 0, true);
+        else
+          undamped_half_kicks(p, b0, b1, h);  // nothing lost: the sums stay zero
+        // Each particle's drift reads only its own kicked velocities: the block's drift after
+        // its kicks gives the bits of kick-then-drift per particle, and vectorizes.
+        drift_particles(p, b0, b1, dt);
         return lost;
       });
 }
