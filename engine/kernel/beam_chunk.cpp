@@ -2,12 +2,10 @@
 
 #include <cmath>
 #include <limits>
-#if defined(__SSE2__)
-#include <emmintrin.h>
-#endif
 
 #include "engine/kernel/beam_forces.h"
 #include "engine/kernel/bond_damping.h"
+#include "engine/kernel/lane_sqrt.h"
 
 namespace brisance {
 
@@ -148,18 +146,6 @@ template <class Loads, class Lanes>
       bond_damping_coefficient(in.bond_damping_per_s, in.inv_inertia[i], in.inv_inertia[j]));
   store_loads(l, c, dmp);
   add_loads(l, c, out);
-}
-
-/// In-place square roots of lanes [0, count): the packed instruction is correctly rounded, so
-/// it gives the bits of std::sqrt.
-[[gnu::always_inline]] inline void square_roots(double* x, int count) {
-#if defined(__SSE2__)
-  int c = 0;
-  for (; c + 2 <= count; c += 2) _mm_storeu_pd(x + c, _mm_sqrt_pd(_mm_loadu_pd(x + c)));
-  if (c < count) x[c] = _mm_cvtsd_f64(_mm_sqrt_sd(_mm_setzero_pd(), _mm_set_sd(x[c])));
-#else
-  for (int c = 0; c < count; ++c) x[c] = std::sqrt(x[c]);
-#endif
 }
 
 /// Lane c of a gathered chunk: the arithmetic of chord() and lane(), in the same order.

@@ -2,11 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
-#if defined(__SSE2__)
-#include <emmintrin.h>
-#endif
 
 #include "engine/common/vec3.h"
+#include "engine/kernel/lane_sqrt.h"
 
 namespace brisance {
 
@@ -36,18 +34,6 @@ Quat drifted_orientation(const ParticleStore& p, std::size_t i, double dt) {
   return normalized(r * p.orientation(i));
 }
 
-/// In-place square roots of lanes [0, count): the packed instruction is correctly rounded, so
-/// it gives the bits of std::sqrt (whose errno path blocks vectorization).
-[[gnu::always_inline]] inline void square_roots(double* x, int count) {
-#if defined(__SSE2__)
-  int c = 0;
-  for (; c + 2 <= count; c += 2) _mm_storeu_pd(x + c, _mm_sqrt_pd(_mm_loadu_pd(x + c)));
-  if (c < count) x[c] = _mm_cvtsd_f64(_mm_sqrt_sd(_mm_setzero_pd(), _mm_set_sd(x[c])));
-#else
-  for (int c = 0; c < count; ++c) x[c] = std::sqrt(x[c]);
-#endif
-}
-
 struct OrientationLanes {
   double w[kDriftChunk], x[kDriftChunk], y[kDriftChunk], z[kDriftChunk];
   double norm[kDriftChunk];  ///< |q|², then |q|
@@ -74,32 +60,19 @@ struct OrientationLanes {
 __attribute__((target_clones("avx2", "default"))) void drift_particles(ParticleStore& p,
                                                                         std::size_t b0,
                                                                         std::size_t b1, double dt) {
-  double* const px = p.px.data();
-  double* const py = p.py.data();
-  double* const pz = p.pz.data();
-  const double* const vx = p.vx.data();
-  const double* const vy = p.vy.data();
-  const double* const vz = p.vz.data();
 #pragma omp simd
   for (std::size_t i = b0; i < b1; ++i) {
-    px[i] += dt * vx[i];
-    py[i] += dt * vy[i];
-    pz[i] += dt * vz[i];
+    p.px[i] += dt * p.vx[i];
+    p.py[i] += dt * p.vy[i];
+    p.pz[i] += dt * p.vz[i];
   }
-  double* const qw = p.qw.data();
-  double* const qx = p.qx.data();
-  double* const qy = p.qy.data();
-  double* const qz = p.qz.data();
-  const double* const wx = p.wx.data();
-  const double* const wy = p.wy.data();
-  const double* const wz = p.wz.data();
   OrientationLanes o;
   for (std::size_t c0 = b0; c0 < b1; c0 += kDriftChunk) {
     const int count = static_cast<int>(std::min<std::size_t>(kDriftChunk, b1 - c0));
 #pragma omp simd
     for (int l = 0; l < count; ++l)
-      rotated_lane(Vec3{wx[c0 + l], wy[c0 + l], wz[c0 + l]},
-                   Quat{qw[c0 + l], qx[c0 + l], qy[c0 + l], qz[c0 + l]}, dt, l, o);
+      rotated_lane(Vec3{p.wx[c0 + l], p.wy[c0 + l], p.wz[c0 + l]},
+                   Quat{p.qw[c0 + l], p.qx[c0 + l], p.qy[c0 + l], p.qz[c0 + l]}, dt, l, o);
     square_roots(o.norm, count);
 #pragma omp simd
     for (int l = 0; l < count; ++l) {
@@ -116,11 +89,11 @@ __attribute__((target_clones("avx2", "default"))) void drift_particles(ParticleS
 #pragma omp simd
     for (int l = 0; l < count; ++l) {
       const std::size_t i = c0 + l;
-      const bool still = (wx[i] == 0) & (wy[i] == 0) & (wz[i] == 0);
-      qw[i] = still ? qw[i] : o.w[l];
-      qx[i] = still ? qx[i] : o.x[l];
-      qy[i] = still ? qy[i] : o.y[l];
-      qz[i] = still ? qz[i] : o.z[l];
+      const bool still = (p.wx[i] == 0) & (p.wy[i] == 0) & (p.wz[i] == 0);
+      p.qw[i] = still ? p.qw[i] : o.w[l];
+      p.qx[i] = still ? p.qx[i] : o.x[l];
+      p.qy[i] = still ? p.qy[i] : o.y[l];
+      p.qz[i] = still ? p.qz[i] : o.z[l];
     }
   }
 }
@@ -129,38 +102,24 @@ __attribute__((target_clones("avx2", "default"))) void undamped_half_kicks(Parti
                                                                             std::size_t b0,
                                                                             std::size_t b1,
                                                                             double h) {
-  double* const vx = p.vx.data();
-  double* const vy = p.vy.data();
-  double* const vz = p.vz.data();
-  double* const wx = p.wx.data();
-  double* const wy = p.wy.data();
-  double* const wz = p.wz.data();
-  const double* const fx = p.fx.data();
-  const double* const fy = p.fy.data();
-  const double* const fz = p.fz.data();
-  const double* const tx = p.tx.data();
-  const double* const ty = p.ty.data();
-  const double* const tz = p.tz.data();
-  const double* const inv_mass = p.inv_mass.data();
-  const double* const inv_inertia = p.inv_inertia.data();
   bool all_free = true;  // no particle of zero inverse mass or inertia in the block
-  for (std::size_t i = b0; i < b1; ++i) all_free &= (inv_mass[i] != 0) & (inv_inertia[i] != 0);
+  for (std::size_t i = b0; i < b1; ++i) all_free &= (p.inv_mass[i] != 0) & (p.inv_inertia[i] != 0);
   if (all_free) {
 #pragma omp simd
     for (std::size_t i = b0; i < b1; ++i) {
-      const double im = inv_mass[i], ii = inv_inertia[i];
-      vx[i] += h * im * fx[i]; vy[i] += h * im * fy[i]; vz[i] += h * im * fz[i];
-      wx[i] += h * ii * tx[i]; wy[i] += h * ii * ty[i]; wz[i] += h * ii * tz[i];
+      const double im = p.inv_mass[i], ii = p.inv_inertia[i];
+      p.vx[i] += h * im * p.fx[i]; p.vy[i] += h * im * p.fy[i]; p.vz[i] += h * im * p.fz[i];
+      p.wx[i] += h * ii * p.tx[i]; p.wy[i] += h * ii * p.ty[i]; p.wz[i] += h * ii * p.tz[i];
     }
     return;
   }
   for (std::size_t i = b0; i < b1; ++i) {
-    const double im = inv_mass[i], ii = inv_inertia[i];
-    if (im == 0) vx[i] = vy[i] = vz[i] = 0;
-    if (ii == 0) wx[i] = wy[i] = wz[i] = 0;
+    const double im = p.inv_mass[i], ii = p.inv_inertia[i];
+    if (im == 0) p.vx[i] = p.vy[i] = p.vz[i] = 0;
+    if (ii == 0) p.wx[i] = p.wy[i] = p.wz[i] = 0;
     if (im == 0 && ii == 0) continue;  // held at rest
-    vx[i] += h * im * fx[i]; vy[i] += h * im * fy[i]; vz[i] += h * im * fz[i];
-    wx[i] += h * ii * tx[i]; wy[i] += h * ii * ty[i]; wz[i] += h * ii * tz[i];
+    p.vx[i] += h * im * p.fx[i]; p.vy[i] += h * im * p.fy[i]; p.vz[i] += h * im * p.fz[i];
+    p.wx[i] += h * ii * p.tx[i]; p.wy[i] += h * ii * p.ty[i]; p.wz[i] += h * ii * p.tz[i];
   }
 }
 
