@@ -17,7 +17,9 @@ option(BRISANCE_BUILD_BENCH "Build benchmarks" ON)
 # the antisymmetric pair forces; vectorization comes from the SoA layout, not from reassociation.
 add_compile_options(-Wall -Wextra)
 if(BRISANCE_NATIVE)
-  add_compile_options(-march=native)
+  # GCC contracts a*b+c into an FMA in C++ wherever the target has one (hundreds in the kernel's
+  # files), which would give other bits than the portable build; off keeps them.
+  add_compile_options(-march=native -ffp-contract=off)
 endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
