@@ -30,6 +30,7 @@ int ServiceApp::start() {
   WorkerOptions wo;
   wo.workers = options_.workers;
   wo.threads_per_job = options_.threads_per_job;
+  wo.concurrent_replicas = options_.concurrent_replicas;
   wo.progress_save_interval_s = options_.progress_save_interval_s;
   workers_ = std::make_unique<WorkerPool>(*store_, *executor_, wo);
   ServiceLimits limits;

@@ -107,6 +107,7 @@ void WorkerPool::run_one(const JobRecord& job) {
 
   ExecutionContext ctx;
   ctx.threads = options_.threads_per_job;
+  ctx.concurrent_replicas = options_.concurrent_replicas;
   ctx.cancel = &running->cancel;
   ctx.stop = &running->stop;
   ctx.halt = &running->halt;

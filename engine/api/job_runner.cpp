@@ -1,9 +1,14 @@
 #include "engine/api/job_runner.h"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
+#include <climits>
 #include <cmath>
 #include <cstdio>
+#include <exception>
+#include <map>
+#include <mutex>
 #include <omp.h>
 #include <sstream>
 #include <unistd.h>
@@ -18,6 +23,7 @@
 #include "engine/api/grinding_analysis.h"
 #include "engine/api/load_factory.h"
 #include "engine/api/rank_split.h"
+#include "engine/api/replica_schedule.h"
 #include "engine/api/run_files.h"
 #include "engine/api/state_hash.h"
 #include "engine/common/stage_monitor.h"
@@ -130,6 +136,33 @@ struct ReplicaOutcome {
   }
 };
 
+/// What one replica hands to the run's shared record, which takes it in replica order. Run one
+/// after another, the replica writes its history rows and warnings and checkpoints itself, and
+/// this holds only its outcome and what the analysis accumulators take; run concurrently
+/// ("deferred"), it holds those too, and on an interrupt the state a checkpoint saves.
+struct ReplicaWork {
+  ReplicaOutcome outcome;
+  std::vector<std::vector<double>> history_rows;
+  std::vector<std::pair<std::string, std::string>> warnings;  // warn_once(prefix, message)
+  json vtk = nullptr;  // replica 0's snapshots, for the result's "vtk"
+  bool analysed = false;  // rank 0 labelled the fragments: the fields below are set
+  analysis::FragmentLabels labels;
+  ParticleStore particles;
+  std::vector<double> distance0_m, volumes_m3;
+  /// A deferred replica stopped by RunControl::interrupt with an output folder: the checkpoint
+  /// is written when the run takes this replica, i.e. when every replica before it is complete.
+  struct Stop {
+    Model model;
+    SimulationState state;
+    RunOutcome so_far;
+    std::uint64_t fingerprint = 0;
+    double replica_wall_s = 0;
+    json vtk_entries = json::array(), vtk_result = nullptr;
+  };
+  std::unique_ptr<Stop> stop;
+  std::exception_ptr error;  // deferred: what the replica threw, rethrown in replica order
+};
+
 /// One run of a job, possibly continued from a checkpoint. Holds what carries from replica to
 /// replica and what a checkpoint must save besides the kernel's state.
 class JobRunner {
@@ -138,10 +171,20 @@ class JobRunner {
   json run();
 
  private:
-  ReplicaOutcome run_replica(int rep);
+  /// Runs replica `rep` on `threads` threads. `deferred`: concurrently with others, so it leaves
+  /// the shared record alone (ReplicaWork).
+  ReplicaWork run_replica(int rep, bool deferred, int threads);
+  /// Takes a replica's work into the shared record; false when the run ends with it.
+  bool commit(int rep, ReplicaWork& work);
+  /// Runs phase.count replicas, phase.at_once at a time as OpenMP tasks, committing them in
+  /// replica order. Returns the first replica not committed; `go_on` false when the run ended.
+  int run_concurrently(const ReplicaPhase& phase, bool& go_on);
+  bool stop_requested() const {
+    return (control_.cancel && control_.cancel->load()) || (control_.interrupt && control_.interrupt->load());
+  }
   bool save_checkpoint(int rep, const Model& model, const SimulationState& state, const RunOutcome& so_far,
-                       std::uint64_t fingerprint, double dt_s, double replica_wall_s,
-                       const std::optional<VtkSchedule>& vtk);
+                       std::uint64_t fingerprint, double dt_s, double replica_wall_s, const json& vtk_entries,
+                       const json& vtk_result);
   void report_progress(const Simulation& s, int rep, std::uint64_t particles, double rep_wall_s,
                        bool force);
   void report_stage(int rep, const char* stage, double fraction);
@@ -150,6 +193,7 @@ class JobRunner {
   json result_document() const;
   void write_fragment_table(json& result) const;
   void event(EventLevel level, const std::string& message) const {
+    std::lock_guard lock(event_mutex_);
     if (control_.on_event) control_.on_event(level, message);
   }
   /// One warning per run for each `prefix` (replicas repeat the first replica's numbers).
@@ -193,6 +237,13 @@ class JobRunner {
   json last_checkpoint_ = nullptr;
   json progress_ = json::object();
   clock_type::time_point wall0_, last_progress_;
+  // Concurrent replicas: each replica's done share (progress sums them), and who may touch what.
+  std::vector<double> replica_fraction_;
+  int resume_replica_ = -1;  // the replica the checkpoint continues (read by every task)
+  std::atomic<int> abandon_above_{INT_MAX};  // a replica ended the run: later ones stop
+  mutable std::mutex event_mutex_;  // on_event
+  std::mutex progress_mutex_;  // on_progress, progress_, last_progress_, replica_fraction_, last_checkpoint_
+  std::mutex commit_mutex_;  // the shared record: outcomes_, the accumulators, history_, warnings_, vtk_
 };
 
 JobRunner::JobRunner(const json& job, const RunControl& control, std::optional<CheckpointContents> resume)
@@ -209,8 +260,10 @@ JobRunner::JobRunner(const json& job, const RunControl& control, std::optional<C
   checkpoint_every_wall_s_ = run["checkpoint_every_wall_s"].get<double>();
   replicas_ = job["replicas"].get<int>();
   seed_ = job["seed"].get<std::uint64_t>();
+  dt_over_dt_crit_ = run["dt_safety"].get<double>();
   bands_ = bands_for_job(job);  // refuses bad radii before any run
   wall0_ = last_progress_ = clock_type::now();
+  replica_fraction_.assign(static_cast<std::size_t>(std::max(replicas_, 1)), 0.0);
 
   if (!resume_) {
     if (!dir_.empty()) {
@@ -222,7 +275,8 @@ JobRunner::JobRunner(const json& job, const RunControl& control, std::optional<C
   }
   // Everything the checkpoint holds besides the current replica's kernel state.
   const json& st = resume_->run;
-  first_replica_ = st.at("replica").get<int>();
+  first_replica_ = resume_replica_ = st.at("replica").get<int>();
+  for (int r = 0; r < first_replica_ && r < replicas_; ++r) replica_fraction_[r] = 1.0;
   for (const auto& o : st.at("completed")) outcomes_.push_back(ReplicaOutcome::from_json(o));
   sizes_ = st.at("sizes").get<std::vector<std::uint64_t>>();
   volumes_ = st.at("volumes").get<std::vector<double>>();
@@ -253,7 +307,7 @@ JobRunner::JobRunner(const json& job, const RunControl& control, std::optional<C
 
 bool JobRunner::save_checkpoint(int rep, const Model& model, const SimulationState& state, const RunOutcome& so_far,
                                 std::uint64_t fingerprint, double dt_s, double replica_wall_s,
-                                const std::optional<VtkSchedule>& vtk) {
+                                const json& vtk_entries, const json& vtk_result) {
   const auto t0 = clock_type::now();
   json completed = json::array();
   for (const auto& o : outcomes_) completed.push_back(o.to_json());
@@ -273,8 +327,8 @@ bool JobRunner::save_checkpoint(int rep, const Model& model, const SimulationSta
              {"bands", bands_ ? bands_->sums() : json(nullptr)},
              {"total_particle_steps", total_particle_steps_},
              {"history", history_.rows_json()},
-             {"vtk", vtk ? vtk->entries_json() : json::array()},
-             {"vtk_result", vtk ? vtk->to_json() : vtk_},
+             {"vtk", vtk_entries},
+             {"vtk_result", vtk_result},
              {"resumes", resumes_},
              {"wall_s", wall_s()},
              {"replica_wall_s", replica_wall_s},
@@ -287,7 +341,10 @@ bool JobRunner::save_checkpoint(int rep, const Model& model, const SimulationSta
     event(EventLevel::warning, std::string("checkpoint not written (the previous one, if any, stays): ") + e.what());
     return false;
   }
-  last_checkpoint_ = checkpoint;
+  {
+    std::lock_guard lock(progress_mutex_);
+    last_checkpoint_ = checkpoint;
+  }
   std::error_code ec;
   const auto bytes = fs::file_size(path, ec);
   std::ostringstream m;
@@ -301,11 +358,14 @@ bool JobRunner::save_checkpoint(int rep, const Model& model, const SimulationSta
 void JobRunner::report_progress(const Simulation& s, int rep, std::uint64_t particles,
                                 double rep_wall_s, bool force) {
   if (!control_.on_progress && dir_.empty()) return;
+  std::lock_guard lock(progress_mutex_);
+  replica_fraction_[rep] = std::min(1.0, s.time_s() / t_end_s_);
   if (!force && seconds_since(last_progress_) < control_.progress_interval_s) return;
   last_progress_ = clock_type::now();
   Progress p;
-  const double rep_fraction = std::min(1.0, s.time_s() / t_end_s_);
-  p.fraction = (rep + rep_fraction) / replicas_;
+  double done = 0;  // in replica order: with one replica at a time, (rep + its fraction)
+  for (const double f : replica_fraction_) done += f;
+  p.fraction = done / replicas_;
   p.simulated_us = s.time_s() * 1e6;
   p.t_end_us = t_end_s_ * 1e6;
   p.particle_steps_per_s = rep_wall_s > 0 ? double(s.steps()) * particles / rep_wall_s : 0;
@@ -334,8 +394,11 @@ void JobRunner::report_progress(const Simulation& s, int rep, std::uint64_t part
 }
 
 void JobRunner::report_stage(int rep, const char* stage, double fraction) {
+  std::lock_guard lock(progress_mutex_);
   Progress p;
-  p.fraction = static_cast<double>(rep) / replicas_;
+  double done = 0;
+  for (const double f : replica_fraction_) done += f;
+  p.fraction = done / replicas_;
   p.stage = stage;
   p.stage_fraction = fraction;
   p.t_end_us = t_end_s_ * 1e6;
@@ -363,6 +426,7 @@ void JobRunner::cancelled_while_building(const Cancelled& c) {
 
 void JobRunner::write_final_progress(const char* status) {
   if (dir_.empty()) return;
+  std::lock_guard lock(progress_mutex_);
   progress_["status"] = status;
   progress_["pid"] = ::getpid();
   progress_["wall_s"] = wall_s();
@@ -375,9 +439,16 @@ void JobRunner::write_final_progress(const char* status) {
   }
 }
 
-ReplicaOutcome JobRunner::run_replica(int rep) {
-  const bool resuming = resume_ && rep == first_replica_;
-  ReplicaOutcome o;
+ReplicaWork JobRunner::run_replica(int rep, bool deferred, int threads) {
+  const bool resuming = rep == resume_replica_;
+  ReplicaWork work;
+  ReplicaOutcome& o = work.outcome;
+  const auto warn = [&](const std::string& prefix, const std::string& message) {
+    if (deferred)
+      work.warnings.emplace_back(prefix, message);
+    else
+      warn_once(prefix, message);
+  };
   SceneSummary summary;
   const Stopwatch build_watch;
   // The build's stages report through on_progress and progress.json; a cancel stops them. Over
@@ -393,7 +464,7 @@ ReplicaOutcome JobRunner::run_replica(int rep) {
   Model model;
   try {
     // The builder's oneTBB work stays within the job's thread count.
-    tbb::task_arena arena(threads_);
+    tbb::task_arena arena(threads);
     model = arena.execute([&] { return build_job_scene(job_, material_, seed_ + rep, &summary, monitor); });
   } catch (const Cancelled& c) {
     cancelled_while_building(c);
@@ -441,7 +512,7 @@ ReplicaOutcome JobRunner::run_replica(int rep) {
     m << "unsafe: run.dt_safety = " << dt_safety << " puts dt = " << o.dt_s << " s above the critical time step "
       << o.dt.dt_crit_s << " s, where the leapfrog is unstable; \"unsafe\": true allowed it, so check the "
       << "energy balance before trusting this result";
-    warn_once("unsafe:", m.str());
+    warn("unsafe:", m.str());
   }
   if (o.dt.omega_crushed_zone_rad_s * o.dt_s > 2.0) {
     std::ostringstream m;
@@ -450,9 +521,8 @@ ReplicaOutcome JobRunner::run_replica(int rep) {
       << 2.0 / o.dt.omega_crushed_zone_rad_s << " s (" << 2.0 / (o.dt.omega_crushed_zone_rad_s * o.dt.dt_crit_s)
       << " dt_crit at this restitution): fully broken, confined particles may diverge; check the "
       << "energy balance, or lower run.dt_safety";
-    warn_once("crushed zone:", m.str());
+    warn("crushed zone:", m.str());
   }
-  dt_over_dt_crit_ = dt_safety;
   const std::uint64_t total = step_at(t_end_s_, o.dt_s);
   // Snapshots show the first packing only.
   std::optional<VtkSchedule> vtk = rep == 0 && control_.snapshots
@@ -518,6 +588,7 @@ ReplicaOutcome JobRunner::run_replica(int rep) {
     checkpoint_at.resume_after(sim.steps());
     if (vtk) vtk->resume(VtkSchedule::entries_from_json(st.at("vtk")), sim.steps());
     resume_.reset();
+    resume_replica_ = -1;
   }
 
   RunLoopSettings loop;
@@ -531,6 +602,7 @@ ReplicaOutcome JobRunner::run_replica(int rep) {
   loop.on_check = [&](const Simulation& s, const EnergyAccount&) {
     const bool cancelled = control_.cancel && control_.cancel->load();
     if (split_ ? split_->any(cancelled) : cancelled) return false;
+    if (deferred && rep > abandon_above_.load()) return false;  // an earlier replica ended the run
     if (split_) {
       ranks_interrupted = split_->any(control_.interrupt && control_.interrupt->load());
       ranks_wall_due = split_->any(root_ && checkpoint_every_wall_s_ > 0 &&
@@ -545,8 +617,12 @@ ReplicaOutcome JobRunner::run_replica(int rep) {
   loop.at_step = [&](Simulation& s, const RunOutcome& so_far) {
     const std::uint64_t step = s.steps();
     if (history_at.due(step)) {
-      history_.add(History::row(s, rep, wall_s(), !part));
-      if (history_file_) history_file_->append(history_.rows().back());
+      if (deferred) {
+        work.history_rows.push_back(History::row(s, rep, wall_s(), !part));
+      } else {
+        history_.add(History::row(s, rep, wall_s(), !part));
+        if (history_file_) history_file_->append(history_.rows().back());
+      }
     }
     if (next_snapshot < snapshot_steps.size() && snapshot_steps[next_snapshot] == step) {
       ++next_snapshot;
@@ -562,6 +638,15 @@ ReplicaOutcome JobRunner::run_replica(int rep) {
     }
     const bool stop = (split_ ? ranks_interrupted : control_.interrupt && control_.interrupt->load()) && step < total;
     if (!files) return !stop;
+    if (deferred) {
+      // Whether this replica's state is the one to keep is known once the replicas before it
+      // are complete; run concurrently, checkpoints are not scheduled (RunControl).
+      if (stop)
+        work.stop.reset(new ReplicaWork::Stop{model, s.state(), so_far, fingerprint, seconds_since(rep_t0),
+                                              vtk ? vtk->entries_json() : json::array(),
+                                              vtk ? vtk->to_json() : json(nullptr)});
+      return !stop;
+    }
     const bool wall_due =
         split_ ? ranks_wall_due
                : checkpoint_every_wall_s_ > 0 && seconds_since(last_checkpoint) >= checkpoint_every_wall_s_;
@@ -571,11 +656,14 @@ ReplicaOutcome JobRunner::run_replica(int rep) {
         // Every rank sends its share; rank 0 writes the one-process checkpoint.
         const Model whole = part->gather();
         const SimulationState state = part->gather_state(s.state());
-        if (root_) written = save_checkpoint(rep, whole, state, so_far, fingerprint, o.dt_s, seconds_since(rep_t0), vtk);
+        if (root_)
+          written = save_checkpoint(rep, whole, state, so_far, fingerprint, o.dt_s, seconds_since(rep_t0),
+                                    vtk ? vtk->entries_json() : json::array(), vtk ? vtk->to_json() : vtk_);
         written = split_->any(written);
         ranks_wall_due = false;
       } else {
-        written = save_checkpoint(rep, model, s.state(), so_far, fingerprint, o.dt_s, seconds_since(rep_t0), vtk);
+        written = save_checkpoint(rep, model, s.state(), so_far, fingerprint, o.dt_s, seconds_since(rep_t0),
+                                  vtk ? vtk->entries_json() : json::array(), vtk ? vtk->to_json() : vtk_);
       }
       if (stop) checkpoint_written_ = written;
       last_checkpoint = clock_type::now();
@@ -592,7 +680,7 @@ ReplicaOutcome JobRunner::run_replica(int rep) {
     model = part->gather();
     json decomposition = part->summary();
     if (root_) decomposition_ = std::move(decomposition);
-    if (!root_) return o;
+    if (!root_) return work;
   }
   o.state_hash = state_hash(model.particles);
   if (vtk) {
@@ -600,27 +688,109 @@ ReplicaOutcome JobRunner::run_replica(int rep) {
     const bool final = job_["output"].value("vtk_final", false);
     if (final && o.run.status != RunStatus::completed && o.run.status != RunStatus::interrupted)
       vtk->series().write(model, sim.steps(), sim.time_s());
-    vtk_ = vtk->to_json();
+    work.vtk = vtk->to_json();
   }
   if (disk0) o.disk = disk0->measure(model);
   if (grinding) o.grinding = body_spin(model.particles, 0, 0, grinding_mid_m).to_json();
-  total_particle_steps_ += o.steps * o.particles;
 
   const Stopwatch label_watch;
-  const analysis::FragmentLabels labels =
-      analysis::label_fragments(model.particles.size(), model.beams.i.data(), model.beams.j.data(),
-                                model.beams.intact.data(), model.beams.size());
+  work.labels = analysis::label_fragments(model.particles.size(), model.beams.i.data(), model.beams.j.data(),
+                                          model.beams.intact.data(), model.beams.size());
   if (part) decomposition_["final_gather"]["labelling_s"] = label_watch.seconds();
-  std::vector<double> vol(labels.size.size(), 0.0);
+  work.volumes_m3.assign(work.labels.size.size(), 0.0);
   for (std::size_t i = 0; i < model.particles.size(); ++i) {
     const double r = model.particles.radius[i];
-    vol[labels.fragment_of[i]] += 4.0 / 3.0 * M_PI * r * r * r;
+    work.volumes_m3[work.labels.fragment_of[i]] += 4.0 / 3.0 * M_PI * r * r * r;
   }
-  if (bands_) add_packing(*bands_, distance0_m, model.particles, labels);
-  fragments_.add(rep, labels, model.particles, material_.density_kg_m3);
-  sizes_.insert(sizes_.end(), labels.size.begin(), labels.size.end());
-  volumes_.insert(volumes_.end(), vol.begin(), vol.end());
-  return o;
+  work.distance0_m = std::move(distance0_m);
+  work.particles = std::move(model.particles);
+  work.analysed = true;
+  return work;
+}
+
+bool JobRunner::commit(int rep, ReplicaWork& w) {
+  for (auto& row : w.history_rows) {
+    history_.add(std::move(row));
+    if (history_file_) history_file_->append(history_.rows().back());
+  }
+  for (const auto& [prefix, message] : w.warnings) warn_once(prefix, message);
+  if (w.stop) {
+    // The replicas before this one are complete and in the record: the checkpoint holds them and
+    // this replica's state, as one run after another would have saved it at this step.
+    const ReplicaWork::Stop& st = *w.stop;
+    checkpoint_written_ = save_checkpoint(rep, st.model, st.state, st.so_far, st.fingerprint, w.outcome.dt_s,
+                                          st.replica_wall_s, st.vtk_entries,
+                                          st.vtk_result.is_null() ? vtk_ : st.vtk_result);
+    w.stop.reset();
+  }
+  if (!w.vtk.is_null()) vtk_ = std::move(w.vtk);
+  if (w.analysed) {
+    const ReplicaOutcome& o = w.outcome;
+    total_particle_steps_ += o.steps * o.particles;
+    if (bands_) add_packing(*bands_, w.distance0_m, w.particles, w.labels);
+    fragments_.add(rep, w.labels, w.particles, material_.density_kg_m3);
+    sizes_.insert(sizes_.end(), w.labels.size.begin(), w.labels.size.end());
+    volumes_.insert(volumes_.end(), w.volumes_m3.begin(), w.volumes_m3.end());
+    w.particles = ParticleStore{};
+  }
+  const bool completed = w.outcome.run.status == RunStatus::completed;
+  if (completed) {
+    std::lock_guard lock(progress_mutex_);
+    replica_fraction_[rep] = 1.0;
+  }
+  outcomes_.push_back(std::move(w.outcome));
+  return completed;
+}
+
+int JobRunner::run_concurrently(const ReplicaPhase& phase, bool& go_on) {
+  const int end = phase.first + phase.count;
+  std::atomic<int> next_start{phase.first};
+  std::map<int, ReplicaWork> pending;  // finished, waiting for the replicas before them
+  int next_commit = phase.first;
+  bool ended = false;
+  std::exception_ptr error;
+  abandon_above_ = INT_MAX;
+  const int levels = omp_get_max_active_levels();
+  omp_set_max_active_levels(std::max(levels, 2));
+  // One task for each share of the threads; each takes the lowest replica not yet started, so
+  // replicas start in order and the lowest unfinished one is always running.
+#pragma omp parallel num_threads(phase.at_once)
+#pragma omp single
+  for (int t = 0; t < phase.at_once; ++t) {
+#pragma omp task default(shared)
+    {
+      omp_set_num_threads(phase.threads_each);
+      for (;;) {
+        const int r = next_start.fetch_add(1);
+        // After a stop request, what was not started is left to the loop after this phase.
+        if (r >= end || stop_requested() || r > abandon_above_.load()) break;
+        ReplicaWork w;
+        try {
+          w = run_replica(r, true, phase.threads_each);
+        } catch (...) {
+          w.error = std::current_exception();
+        }
+        std::lock_guard lock(commit_mutex_);
+        pending.emplace(r, std::move(w));
+        for (auto it = pending.find(next_commit); !ended && it != pending.end(); it = pending.find(next_commit)) {
+          try {
+            if (it->second.error) std::rethrow_exception(it->second.error);
+            ended = !commit(next_commit, it->second);
+          } catch (...) {
+            error = std::current_exception();
+            ended = true;
+          }
+          if (ended) abandon_above_ = next_commit;
+          pending.erase(it);
+          ++next_commit;
+        }
+      }
+    }
+  }
+  omp_set_max_active_levels(levels);
+  if (error) std::rethrow_exception(error);
+  go_on = !ended;
+  return next_commit;
 }
 
 json JobRunner::result_document() const {
@@ -717,9 +887,21 @@ void JobRunner::write_fragment_table(json& result) const {
 }
 
 json JobRunner::run() {
-  for (int rep = first_replica_; rep < replicas_; ++rep) {
-    outcomes_.push_back(run_replica(rep));
-    if (outcomes_.back().run.status != RunStatus::completed) break;
+  // A checkpoint holds one replica's state: with checkpoints on schedule replicas run one after
+  // another, so a crash loses at most one interval of one replica. A stop request runs what is
+  // left one at a time, as that stops at the next step of the lowest replica not complete.
+  const bool concurrent = control_.concurrent_replicas && !split_ && checkpoint_every_s_ <= 0 &&
+                          checkpoint_every_wall_s_ <= 0;
+  bool go_on = true;
+  for (int rep = first_replica_; go_on && rep < replicas_;) {
+    const ReplicaPhase phase = next_replica_phase(rep, replicas_, threads_, concurrent && !stop_requested());
+    if (phase.at_once > 1) {
+      rep = run_concurrently(phase, go_on);
+    } else {
+      ReplicaWork work = run_replica(rep, false, threads_);
+      go_on = commit(rep, work);
+      ++rep;
+    }
   }
   if (!root_) {
     // Rank 0 writes the result; the others end with the same outcome.

@@ -40,7 +40,13 @@ enum class EventLevel { info, warning };
 struct RunControl {
   int threads = 0;                         ///< 0: OpenMP default
   double progress_interval_s = 1.0;        ///< wall seconds between on_progress calls
-  std::function<void(const Progress&)> on_progress;  ///< called from the running thread
+  /// Called one call at a time, from a thread running the job.
+  std::function<void(const Progress&)> on_progress;
+  /// Several replicas left and several threads on one process: run that many replicas at once
+  /// (one OpenMP task each, a share of the threads each) instead of one after another with all
+  /// the threads. Every output but the timings is the same either way. Runs with scheduled
+  /// checkpoints (run.checkpoint_every_us / _wall_s) and split runs go one after another.
+  bool concurrent_replicas = true;
   /// Checked every progress check while stepping and between pieces of the scene build.
   const std::atomic<bool>* cancel = nullptr;
   /// The run's folder (engine/api/run_files.h): history.csv, progress.json, checkpoint.bin
@@ -56,7 +62,8 @@ struct RunControl {
   /// Set from a signal handler (SIGTERM, SIGINT): after the current step a checkpoint is
   /// written to output_dir and the run stops (RunInterrupted). Checked every step.
   const std::atomic<bool>* interrupt = nullptr;
-  /// Log lines worth keeping (checkpoint written, snapshot written, resumed from, warnings).
+  /// Log lines worth keeping (checkpoint written, snapshot written, resumed from, warnings);
+  /// one call at a time.
   std::function<void(EventLevel, const std::string&)> on_event;
 };
 

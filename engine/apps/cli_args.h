@@ -39,6 +39,13 @@ inline long parse_int(std::string_view option, const std::string& text, long lo,
   return v;
 }
 
+/// Parses an "on" / "off" option value.
+inline bool parse_on_off(std::string_view option, const std::string& text) {
+  if (text == "on") return true;
+  if (text == "off") return false;
+  throw InputError(std::string(option), "\"" + text + "\" is not allowed; expected on or off");
+}
+
 [[noreturn]] inline void unknown_option(std::string_view arg, std::string_view command) {
   throw InputError(std::string(arg), "unknown option; see `brisance " + std::string(command) + " --help`");
 }

@@ -17,7 +17,7 @@ namespace brisance {
 namespace {
 
 constexpr const char* kResumeUsage =
-    "usage: brisance resume DIR [--threads N] [--quiet]\n"
+    "usage: brisance resume DIR [--threads N] [--concurrent-replicas on|off] [--quiet]\n"
     "\n"
     "Continues the run whose checkpoint is DIR/checkpoint.bin (written by `brisance run --out\n"
     "DIR` every run.checkpoint_every_us / run.checkpoint_every_wall_s, and when SIGTERM or\n"
@@ -28,6 +28,11 @@ constexpr const char* kResumeUsage =
     "wrote it was split), to the same state_hash.\n"
     "\n"
     "  --threads N         OpenMP threads (default: OpenMP's choice)\n"
+    "  --concurrent-replicas on|off\n"
+    "                      on (default): several replicas left and several threads run as many\n"
+    "                      replicas at once as there are threads, a share of the threads each;\n"
+    "                      off: one after another with all the threads. Results are the same\n"
+    "                      (only the timings differ); not a job field, the job_hash ignores it\n"
     "  --quiet, -q         no progress line (warnings and errors still go to stderr)\n"
     "  --help, -h          this text\n"
     "\n"
@@ -39,6 +44,7 @@ constexpr const char* kResumeUsage =
 int cmd_resume(int argc, char** argv) {
   std::string dir;
   int threads = 0;
+  bool concurrent_replicas = true;
   bool quiet = false;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
@@ -50,6 +56,8 @@ int cmd_resume(int argc, char** argv) {
       quiet = true;
     } else if (cli::option_value(argc, argv, i, "--threads", value)) {
       threads = static_cast<int>(cli::parse_int("--threads", value, 1, 4096));
+    } else if (cli::option_value(argc, argv, i, "--concurrent-replicas", value)) {
+      concurrent_replicas = cli::parse_on_off("--concurrent-replicas", value);
     } else if (arg.size() > 1 && arg[0] == '-') {
       cli::unknown_option(arg, "resume");
     } else if (dir.empty()) {
@@ -68,6 +76,7 @@ int cmd_resume(int argc, char** argv) {
     session.split = split;
     session.out_dir = dir;
     session.threads = threads;
+    session.concurrent_replicas = concurrent_replicas;
     session.quiet = quiet;
     session.append_log = true;
     session.command = "resume";

@@ -30,7 +30,7 @@ using nlohmann::json;
 
 constexpr const char* kRunUsage =
     "usage: brisance run JOB.json [--out DIR] [--threads N] [--set key.path=value ...]\n"
-    "                    [--resume | --fresh] [--quiet]\n"
+    "                    [--concurrent-replicas on|off] [--resume | --fresh] [--quiet]\n"
     "\n"
     "Runs one simulation described by JOB.json (schemas/job.schema.json; \"-\" reads stdin).\n"
     "\n"
@@ -38,6 +38,11 @@ constexpr const char* kRunUsage =
     "                      history.csv, progress.json, checkpoint.bin while unfinished, VTK\n"
     "                      snapshots (job output.vtk_*) in DIR/vtk/ with DIR/snapshots.pvd\n"
     "  --threads N         OpenMP threads (default: OpenMP's choice); results do not depend on it\n"
+    "  --concurrent-replicas on|off\n"
+    "                      on (default): several replicas left and several threads run as many\n"
+    "                      replicas at once as there are threads, a share of the threads each;\n"
+    "                      off: one after another with all the threads. Results are the same\n"
+    "                      (only the timings differ); not a job field, the job_hash ignores it\n"
     "  --set PATH=VALUE    override one job field by its dotted path, repeatable, e.g.\n"
     "                      --set scene.particle_diameter_mm=0.05 --set scene.size_mm.0=2\n"
     "                      (VALUE is JSON when it parses, else a string)\n"
@@ -67,6 +72,7 @@ struct RunOptions {
   std::string job_path;
   std::string out_dir;
   int threads = 0;
+  bool concurrent_replicas = true;
   std::vector<std::string> sets;
   bool quiet = false;
   bool help = false;
@@ -99,6 +105,8 @@ RunOptions parse_options(int argc, char** argv) {
       o.out_dir = value;
     } else if (cli::option_value(argc, argv, i, "--threads", value)) {
       o.threads = static_cast<int>(cli::parse_int("--threads", value, 1, 4096));
+    } else if (cli::option_value(argc, argv, i, "--concurrent-replicas", value)) {
+      o.concurrent_replicas = cli::parse_on_off("--concurrent-replicas", value);
     } else if (cli::option_value(argc, argv, i, "--set", value)) {
       o.sets.push_back(value);
     } else if (arg.size() > 1 && arg[0] == '-') {
@@ -142,6 +150,7 @@ int run_once(const RunOptions& options, RankSplit* split) {
   session.split = split;
   session.out_dir = out_dir;
   session.threads = options.threads;
+  session.concurrent_replicas = options.concurrent_replicas;
   session.quiet = options.quiet;
   session.snapshots = options.snapshots;
   session.command = "run";

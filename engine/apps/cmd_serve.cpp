@@ -26,6 +26,10 @@ The job service: submit jobs with curl, watch them, query stored results (README
                        without running them, e.g. for benchmarks)
   --threads N          OpenMP threads per job (default 0 = OpenMP default; under
                        Slurm 1); a job's resources.threads_per_rank overrides it
+  --concurrent-replicas on|off
+                       on (default): a job's replicas run as many at once as it has
+                       threads (`brisance run --help`); off: one after another.
+                       Results are the same either way
   --executor E         where jobs run (default local):
                          local   each job in its own `brisance run` child process;
                                  a crash or running out of memory
@@ -162,6 +166,8 @@ int cmd_serve(int argc, char** argv) {
     } else if (cli::option_value(argc, argv, i, "--threads", v)) {
       o.threads_per_job = static_cast<int>(cli::parse_int("--threads", v, 0, 1024));
       have_threads = true;
+    } else if (cli::option_value(argc, argv, i, "--concurrent-replicas", v)) {
+      o.concurrent_replicas = cli::parse_on_off("--concurrent-replicas", v);
     } else if (cli::option_value(argc, argv, i, "--executor", v)) {
       BRISANCE_VERIFY(v == "local" || v == "slurm" || v == "thread", "--executor",
                       "'" + v + "' is not one of local, slurm, thread");

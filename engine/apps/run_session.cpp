@@ -122,6 +122,7 @@ int run_session(int argc, char** argv, const SessionOptions& options,
     // Another rank: the same calls, no files, no output; it ends as rank 0 does.
     RunControl control;
     control.threads = options.threads;
+    control.concurrent_replicas = options.concurrent_replicas;
     control.ranks = options.split;
     control.snapshots = options.snapshots;
     control.interrupt = &g_interrupt;
@@ -142,6 +143,7 @@ int run_session(int argc, char** argv, const SessionOptions& options,
   RunLog log(options.out_dir / run_files::kLog, options.append_log, options.quiet, replicas);
   RunControl control;
   control.threads = options.threads;
+  control.concurrent_replicas = options.concurrent_replicas;
   control.progress_interval_s = options.job["run"]["progress_interval_s"].get<double>();
   control.interrupt = &g_interrupt;
   control.cancel = &g_cancel;

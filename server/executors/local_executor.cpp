@@ -34,8 +34,8 @@ void LocalExecutor::check(const nlohmann::json& job) const {
                                              ", which this service cannot find on its PATH");
 }
 
-std::vector<std::string> LocalExecutor::command(const JobRecord& job, const nlohmann::json& spec,
-                                                int threads) const {
+std::vector<std::string> LocalExecutor::command(const JobRecord& job, const nlohmann::json& spec, int threads,
+                                                bool concurrent_replicas) const {
   const JobResources r = job_resources(spec);
   const auto dir = spool_.job_dir(job.id);
   std::vector<std::string> argv;
@@ -47,6 +47,7 @@ std::vector<std::string> LocalExecutor::command(const JobRecord& job, const nloh
   }
   argv.insert(argv.end(), {options_.binary.string(), "run", (dir / "spec.json").string(), "--out",
                            spool_.run_dir(job.id).string(), "--quiet", "--no-snapshots"});
+  if (!concurrent_replicas) argv.insert(argv.end(), {"--concurrent-replicas", "off"});
   // A re-queued job continues from the checkpoint its stopped run left (run.checkpoint_every_us,
   // or the one written when it was stopped), on any number of ranks.
   argv.push_back("--resume");
@@ -80,7 +81,7 @@ ExecutionOutcome LocalExecutor::run(const JobRecord& job, const ExecutionContext
   spool_.forget_result(job.id);
 
   ChildSpec cs;
-  cs.argv = command(job, spec, ctx.threads);
+  cs.argv = command(job, spec, ctx.threads, ctx.concurrent_replicas);
   cs.working_dir = dir;
   cs.stdout_path = dir / "stdout.txt";
   cs.stderr_path = dir / "stderr.txt";

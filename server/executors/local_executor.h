@@ -37,7 +37,8 @@ class LocalExecutor : public Executor {
   void cleanup(const JobRecord& job, JobState final_state) override;
 
   /// The command line of a job's run (for the log and the tests).
-  std::vector<std::string> command(const JobRecord& job, const nlohmann::json& spec, int threads) const;
+  std::vector<std::string> command(const JobRecord& job, const nlohmann::json& spec, int threads,
+                                   bool concurrent_replicas = true) const;
 
  private:
   LocalExecutorOptions options_;

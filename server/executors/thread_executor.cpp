@@ -15,6 +15,7 @@ ExecutionOutcome ThreadExecutor::run(const JobRecord& job, const ExecutionContex
   const nlohmann::json spec = nlohmann::json::parse(job.spec_json);
   RunControl control;
   control.threads = job_resources(spec).threads(ctx.threads);
+  control.concurrent_replicas = ctx.concurrent_replicas;
   control.progress_interval_s = 0.5;  // also how often a cancel is noticed
   control.cancel = ctx.halt;
   control.on_progress = ctx.on_progress;
