@@ -5,12 +5,13 @@
 # checked equal. One CSV row per run; a summary per case (min and median wall s, ratio off/on).
 #   bench/replica_tasks.sh [BUILD_DIR]      (default: build)
 # Settings (environment): ROUNDS (3), THREADS (2), CASES (default "crack_cube quickstart
-# cylinder_3mm"), CYLINDER_T_END_US (50: the lab cylinder shortened), OUT (default
+# cylinder_3mm"), CYLINDER_T_END_US (50: the lab cylinder shortened), BRISANCE (the CLI; a copy
+# keeps a rebuild from changing it mid-run), OUT (default
 # bench/tasks/replica_tasks.csv). Run at nice 0 with OMP_WAIT_POLICY=passive (set here).
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 build=${1:-$root/build}
-cli=$build/engine/brisance
+cli=${BRISANCE:-$build/engine/brisance}
 [[ -x $cli ]] || { echo "no $cli: build first" >&2; exit 2; }
 ROUNDS=${ROUNDS:-3}
 THREADS=${THREADS:-2}

@@ -26,7 +26,7 @@ struct ServeOptions {
   int port = 8080;                 ///< 0: let the OS pick (see ServiceApp::port)
   int workers = 1;
   int threads_per_job = 0;
-  bool concurrent_replicas = true;  ///< RunControl::concurrent_replicas for every job
+  bool concurrent_replicas = false;  ///< RunControl::concurrent_replicas for every job
   std::int64_t max_queue = 1000;
   std::uint64_t max_particles = 5'000'000;  ///< per job, estimated at submission; 0: no cap
   /// The per-job budget, estimated at submission (engine/api/work_estimate.h); 0: no cap.

@@ -22,7 +22,7 @@ namespace brisance::server {
 struct WorkerOptions {
   int workers = 1;
   int threads_per_job = 0;            ///< ExecutionContext::threads (0: OpenMP default)
-  bool concurrent_replicas = true;    ///< ExecutionContext::concurrent_replicas
+  bool concurrent_replicas = false;   ///< ExecutionContext::concurrent_replicas
   double progress_save_interval_s = 1.0;
   double idle_poll_s = 1.0;              ///< re-check the store even without a notification
 };

@@ -44,9 +44,10 @@ struct RunControl {
   std::function<void(const Progress&)> on_progress;
   /// Several replicas left and several threads on one process: run that many replicas at once
   /// (one OpenMP task each, a share of the threads each) instead of one after another with all
-  /// the threads. Every output but the timings is the same either way. Runs with scheduled
+  /// the threads. Every output but the timings is the same either way; the peak memory is that
+  /// many replicas' (the work estimate's memory_bytes is one replica's). Runs with scheduled
   /// checkpoints (run.checkpoint_every_us / _wall_s) and split runs go one after another.
-  bool concurrent_replicas = true;
+  bool concurrent_replicas = false;
   /// Checked every progress check while stepping and between pieces of the scene build.
   const std::atomic<bool>* cancel = nullptr;
   /// The run's folder (engine/api/run_files.h): history.csv, progress.json, checkpoint.bin

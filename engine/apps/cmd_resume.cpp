@@ -29,10 +29,11 @@ constexpr const char* kResumeUsage =
     "\n"
     "  --threads N         OpenMP threads (default: OpenMP's choice)\n"
     "  --concurrent-replicas on|off\n"
-    "                      on (default): several replicas left and several threads run as many\n"
-    "                      replicas at once as there are threads, a share of the threads each;\n"
-    "                      off: one after another with all the threads. Results are the same\n"
-    "                      (only the timings differ); not a job field, the job_hash ignores it\n"
+    "                      on: several replicas left and several threads run as many replicas\n"
+    "                      at once as there are threads, a share of the threads each (peak\n"
+    "                      memory that many replicas'); off (default): one after another with\n"
+    "                      all the threads. Results are the same, only the timings differ; not\n"
+    "                      a job field, the job_hash ignores it (docs/speed.md, \"Tasks\")\n"
     "  --quiet, -q         no progress line (warnings and errors still go to stderr)\n"
     "  --help, -h          this text\n"
     "\n"
@@ -44,7 +45,7 @@ constexpr const char* kResumeUsage =
 int cmd_resume(int argc, char** argv) {
   std::string dir;
   int threads = 0;
-  bool concurrent_replicas = true;
+  bool concurrent_replicas = false;
   bool quiet = false;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];

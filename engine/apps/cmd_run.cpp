@@ -39,10 +39,11 @@ constexpr const char* kRunUsage =
     "                      snapshots (job output.vtk_*) in DIR/vtk/ with DIR/snapshots.pvd\n"
     "  --threads N         OpenMP threads (default: OpenMP's choice); results do not depend on it\n"
     "  --concurrent-replicas on|off\n"
-    "                      on (default): several replicas left and several threads run as many\n"
-    "                      replicas at once as there are threads, a share of the threads each;\n"
-    "                      off: one after another with all the threads. Results are the same\n"
-    "                      (only the timings differ); not a job field, the job_hash ignores it\n"
+    "                      on: several replicas left and several threads run as many replicas\n"
+    "                      at once as there are threads, a share of the threads each (peak\n"
+    "                      memory that many replicas'); off (default): one after another with\n"
+    "                      all the threads. Results are the same, only the timings differ; not\n"
+    "                      a job field, the job_hash ignores it (docs/speed.md, \"Tasks\")\n"
     "  --set PATH=VALUE    override one job field by its dotted path, repeatable, e.g.\n"
     "                      --set scene.particle_diameter_mm=0.05 --set scene.size_mm.0=2\n"
     "                      (VALUE is JSON when it parses, else a string)\n"
@@ -72,7 +73,7 @@ struct RunOptions {
   std::string job_path;
   std::string out_dir;
   int threads = 0;
-  bool concurrent_replicas = true;
+  bool concurrent_replicas = false;
   std::vector<std::string> sets;
   bool quiet = false;
   bool help = false;

@@ -27,8 +27,9 @@ The job service: submit jobs with curl, watch them, query stored results (README
   --threads N          OpenMP threads per job (default 0 = OpenMP default; under
                        Slurm 1); a job's resources.threads_per_rank overrides it
   --concurrent-replicas on|off
-                       on (default): a job's replicas run as many at once as it has
-                       threads (`brisance run --help`); off: one after another.
+                       on: a job's replicas run as many at once as it has threads
+                       (`brisance run --help`; peak memory that many replicas', above
+                       the memory estimate); off (default): one after another.
                        Results are the same either way
   --executor E         where jobs run (default local):
                          local   each job in its own `brisance run` child process;

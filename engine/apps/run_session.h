@@ -18,7 +18,7 @@ inline constexpr int kExitInterrupted = 4;
 struct SessionOptions {
   std::filesystem::path out_dir;
   int threads = 0;
-  bool concurrent_replicas = true;  ///< RunControl::concurrent_replicas
+  bool concurrent_replicas = false;  ///< RunControl::concurrent_replicas
   bool quiet = false;
   bool append_log = false;   ///< a resumed run continues the log
   bool snapshots = true;     ///< false: no VTK snapshots whatever the job asks

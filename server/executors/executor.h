@@ -18,7 +18,7 @@ namespace brisance::server {
 /// What a worker gives an executor for one run.
 struct ExecutionContext {
   int threads = 0;  ///< the service's --threads (0: OpenMP default); a job's resources may override
-  bool concurrent_replicas = true;  ///< the service's --concurrent-replicas (RunControl)
+  bool concurrent_replicas = false;  ///< the service's --concurrent-replicas (RunControl)
   const std::atomic<bool>* cancel = nullptr;  ///< set by DELETE: stop, report cancelled
   const std::atomic<bool>* stop = nullptr;    ///< set when the service stops: hand the job back
   /// Set when either of the above is: what an in-process run_job polls.

@@ -47,7 +47,7 @@ std::vector<std::string> LocalExecutor::command(const JobRecord& job, const nloh
   }
   argv.insert(argv.end(), {options_.binary.string(), "run", (dir / "spec.json").string(), "--out",
                            spool_.run_dir(job.id).string(), "--quiet", "--no-snapshots"});
-  if (!concurrent_replicas) argv.insert(argv.end(), {"--concurrent-replicas", "off"});
+  if (concurrent_replicas) argv.insert(argv.end(), {"--concurrent-replicas", "on"});
   // A re-queued job continues from the checkpoint its stopped run left (run.checkpoint_every_us,
   // or the one written when it was stopped), on any number of ranks.
   argv.push_back("--resume");

@@ -38,7 +38,7 @@ class LocalExecutor : public Executor {
 
   /// The command line of a job's run (for the log and the tests).
   std::vector<std::string> command(const JobRecord& job, const nlohmann::json& spec, int threads,
-                                   bool concurrent_replicas = true) const;
+                                   bool concurrent_replicas = false) const;
 
  private:
   LocalExecutorOptions options_;

@@ -133,7 +133,7 @@ std::string SlurmExecutor::submit(const JobRecord& job, const nlohmann::json& sp
   // A Slurm requeue (preemption, node failure) or a resubmission continues from the checkpoint,
   // on any number of ranks.
   in.run_args.push_back("--resume");
-  if (!ctx.concurrent_replicas) in.run_args.insert(in.run_args.end(), {"--concurrent-replicas", "off"});
+  if (ctx.concurrent_replicas) in.run_args.insert(in.run_args.end(), {"--concurrent-replicas", "on"});
   if (spec.contains("/limits/memory_fraction"_json_pointer))
     in.memory_fraction = spec["limits"]["memory_fraction"].get<double>();
   const auto script = spool_.job_dir(job.id) / "run.sh";
