@@ -157,13 +157,17 @@ TEST_F(ConcurrentReplicas, InterruptedRunResumesToTheSameBits) {
   const json job = tiny_job(4);
   const json want = run_job(job, in(dir_ / "want", 1, false));
   ASSERT_EQ(want["status"], "succeeded");
-  for (const double at : {0.2, 0.6}) {
+  // Stopped once replica 0 steps (its state is saved) and once replica 2 steps (the lowest
+  // unfinished one, 1 or 2, is saved with the completed ones before it). A stop at a fraction of
+  // the job instead depends on the scheduling: one task may finish most of its replica before
+  // the other has begun stepping, and then the saved replica is still at step 0.
+  for (const int at : {0, 2}) {
     const fs::path dir = dir_ / ("stop_" + std::to_string(at));
     std::atomic<bool> stop{false};
     RunControl control = in(dir, 2, true);
     control.interrupt = &stop;
     control.on_progress = [&](const Progress& p) {
-      if (p.fraction >= at) stop = true;
+      if (p.stage == "run" && p.replica == at && p.step > 0) stop = true;
     };
     try {
       run_job(job, control);
@@ -175,8 +179,9 @@ TEST_F(ConcurrentReplicas, InterruptedRunResumesToTheSameBits) {
     const CheckpointContents checkpoint = read_run_checkpoint(dir);
     const int replica = checkpoint.run["replica"].get<int>();
     EXPECT_EQ(checkpoint.run["completed"].size(), static_cast<std::size_t>(replica)) << at;
-    EXPECT_GT(checkpoint.simulation.steps, 0u) << at;
-    std::printf("[stop at %.1f] checkpoint of replica %d at step %llu\n", at, replica,
+    // Replica 0 is always the lowest unfinished one, and it had stepped when it was stopped.
+    if (at == 0) EXPECT_GT(checkpoint.simulation.steps, 0u);
+    std::printf("[stop while replica %d steps] checkpoint of replica %d at step %llu\n", at, replica,
                 static_cast<unsigned long long>(checkpoint.simulation.steps));
     const json got = resume_job(dir, in(dir, 2, true));
     ASSERT_EQ(got["status"], "succeeded") << at;
