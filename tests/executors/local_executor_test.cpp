@@ -150,7 +150,7 @@ TEST(LocalExecutor, AStoppedRankedJobResumesOnItsRanksToTheBitsOfOneProcess) {
   LocalExecutorOptions o = options(d);
   o.stop_kill_after_s = 60;  // the ranks' checkpoint, not the kill, must end the stopped run
   LocalExecutor ex(o);
-  json job = box_job("ranks-stop", 2.2, 4.0);
+  json job = box_job("ranks-stop", 2.2, 2.5);  // ~340 steps: stopped after its first check (step 50)
   job["run"]["progress_interval_s"] = 0.05;
   TestContext one;
   const ExecutionOutcome single = ex.run(claimed(80, job), one.make());

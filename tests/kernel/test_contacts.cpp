@@ -316,8 +316,9 @@ void compare_insertion_with_fresh_build(int threads) {
     EXPECT_GT(sf.active_pairs, 100u);
     expect_same(outcome(m.particles, sk, kept.elastic_energy(m, adj)),
                 outcome(r.particles, sf, fresh.elastic_energy(r, adj)), "kept and fresh lists");
-    if (!moving)
+    if (!moving) {
       EXPECT_TRUE(neighbour_sets(kept.list_state()) == neighbour_sets(fresh.list_state()));
+    }
   }
   omp_set_num_threads(omp_get_num_procs());
 }

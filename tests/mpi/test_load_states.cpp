@@ -108,7 +108,9 @@ TEST(LoadStates, EntriesInTheirOwnOrderGatherToTheWholeLoadsState) {
   whole.apply(4e-7, sp.s.model.particles);
   mine.apply(4e-7, sp.part.model.particles);
   const std::string gathered = map.whole(comm, state_of(mine));
-  if (comm.rank() == 0) EXPECT_EQ(gathered, state_of(whole));
+  if (comm.rank() == 0) {
+    EXPECT_EQ(gathered, state_of(whole));
+  }
   // The ranks' exact sums add up to the whole work.
   std::array<std::int64_t, ExactSum::kWords> words{};
   const ExactSum::Words w = mine.work().words();

@@ -16,13 +16,6 @@ namespace {
 
 using parallel::Comm;
 
-std::string bytes_of(const std::function<void(StateWriter&)>& put) {
-  std::string s;
-  StateWriter w(s);
-  put(w);
-  return s;
-}
-
 /// The parts of a checkpoint's kernel state that do not depend on list or compaction history.
 void expect_same_state(const SimulationState& a, const SimulationState& b) {
   EXPECT_EQ(a.time_s, b.time_s);
