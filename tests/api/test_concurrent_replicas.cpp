@@ -180,7 +180,9 @@ TEST_F(ConcurrentReplicas, InterruptedRunResumesToTheSameBits) {
     const int replica = checkpoint.run["replica"].get<int>();
     EXPECT_EQ(checkpoint.run["completed"].size(), static_cast<std::size_t>(replica)) << at;
     // Replica 0 is always the lowest unfinished one, and it had stepped when it was stopped.
-    if (at == 0) EXPECT_GT(checkpoint.simulation.steps, 0u);
+    if (at == 0) {
+      EXPECT_GT(checkpoint.simulation.steps, 0u);
+    }
     std::printf("[stop while replica %d steps] checkpoint of replica %d at step %llu\n", at, replica,
                 static_cast<unsigned long long>(checkpoint.simulation.steps));
     const json got = resume_job(dir, in(dir, 2, true));

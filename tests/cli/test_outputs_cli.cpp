@@ -213,7 +213,9 @@ TEST_F(OutputsCli, StepAboveTheCrushedZoneLimitIsWarned) {
     ASSERT_EQ(o.exit_code, 0) << o.err;
     const json r = result(out);
     EXPECT_EQ(r.contains("warnings"), warned) << safety << ": " << r.value("warnings", json());
-    if (warned) EXPECT_TRUE(has(r["warnings"][0].get<std::string>(), "crushed zone: dt = ")) << r["warnings"];
+    if (warned) {
+      EXPECT_TRUE(has(r["warnings"][0].get<std::string>(), "crushed zone: dt = ")) << r["warnings"];
+    }
     const json& st = r["stable_timestep"];
     EXPECT_NEAR(2.0 / (st["omega_crushed_zone_rad_s"].get<double>() * r["dt_crit_s"].get<double>()), 0.806, 0.002);
   }
