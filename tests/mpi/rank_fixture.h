@@ -1,6 +1,10 @@
 #pragma once
 // A small job built as run_job builds it (scene, loads, time step), for the tests that compare a
-// run split over the MPI ranks with the same run on one process.
+// run split over the MPI ranks with the same run on one process, and the check that two runs'
+// energy accounts agree to the bit.
+#include <gtest/gtest.h>
+
+#include <cstdint>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <vector>
@@ -10,6 +14,7 @@
 #include "engine/io/job_schema.h"
 #include "engine/io/json_file.h"
 #include "engine/io/overrides.h"
+#include "engine/kernel/energy.h"
 #include "engine/kernel/simulation.h"
 #include "engine/kernel/stable_timestep.h"
 #include "engine/scene/scene_builder.h"
@@ -40,6 +45,21 @@ inline JobSetup job_setup(const char* name, const std::vector<std::string>& sets
       s.job["run"]["neighbor_skin_fraction"].get<double>() * summary.d_min_m;
   s.settings.compact_every_steps = s.job["run"]["compact_every_steps"].get<int>();
   return s;
+}
+
+/// Every account of `a` and `b` equal to the bit (gtest failures name the account and step).
+inline void expect_same_energy(const EnergyAccount& a, const EnergyAccount& b, std::uint64_t step) {
+  EXPECT_EQ(a.kinetic_translational_J, b.kinetic_translational_J) << "step " << step;
+  EXPECT_EQ(a.kinetic_rotational_J, b.kinetic_rotational_J) << "step " << step;
+  EXPECT_EQ(a.beam_elastic_J, b.beam_elastic_J) << "step " << step;
+  EXPECT_EQ(a.contact_J, b.contact_J) << "step " << step;
+  EXPECT_EQ(a.damping_dissipated_J, b.damping_dissipated_J) << "step " << step;
+  EXPECT_EQ(a.bond_damping_dissipated_J, b.bond_damping_dissipated_J) << "step " << step;
+  EXPECT_EQ(a.contact_dissipated_J, b.contact_dissipated_J) << "step " << step;
+  EXPECT_EQ(a.broken_beams_J, b.broken_beams_J) << "step " << step;
+  EXPECT_EQ(a.external_work_J, b.external_work_J) << "step " << step;
+  EXPECT_EQ(a.contact_onset_J, b.contact_onset_J) << "step " << step;
+  EXPECT_EQ(a.balance_error, b.balance_error) << "step " << step;
 }
 
 }  // namespace brisance::test

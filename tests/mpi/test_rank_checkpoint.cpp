@@ -36,18 +36,6 @@ void expect_same_state(const SimulationState& a, const SimulationState& b) {
   for (std::size_t k = 0; k < a.loads.size(); ++k) EXPECT_EQ(a.loads[k], b.loads[k]) << "load " << k;
 }
 
-void expect_same_energy(const EnergyAccount& a, const EnergyAccount& b, std::uint64_t step) {
-  EXPECT_EQ(a.kinetic_translational_J, b.kinetic_translational_J) << "step " << step;
-  EXPECT_EQ(a.beam_elastic_J, b.beam_elastic_J) << "step " << step;
-  EXPECT_EQ(a.contact_J, b.contact_J) << "step " << step;
-  EXPECT_EQ(a.damping_dissipated_J, b.damping_dissipated_J) << "step " << step;
-  EXPECT_EQ(a.bond_damping_dissipated_J, b.bond_damping_dissipated_J) << "step " << step;
-  EXPECT_EQ(a.contact_dissipated_J, b.contact_dissipated_J) << "step " << step;
-  EXPECT_EQ(a.broken_beams_J, b.broken_beams_J) << "step " << step;
-  EXPECT_EQ(a.external_work_J, b.external_work_J) << "step " << step;
-  EXPECT_EQ(a.balance_error, b.balance_error) << "step " << step;
-}
-
 struct Reference {
   Model at_checkpoint;
   SimulationState state;
@@ -95,7 +83,7 @@ void step_on(Simulation& sim, const Reference& ref, int k, int n, int every,
   std::size_t e = 0;
   for (int s = k + 1; s <= n; ++s) {
     sim.step();
-    if (s % every == 0 || s == n) expect_same_energy(ref.energies.at(e++), sim.energy(), s);
+    if (s % every == 0 || s == n) test::expect_same_energy(ref.energies.at(e++), sim.energy(), s);
   }
   const Model whole = gather();
   if (!root) return;

@@ -16,20 +16,6 @@ namespace {
 
 using parallel::Comm;
 
-void expect_same_energy(const EnergyAccount& a, const EnergyAccount& b, std::uint64_t step) {
-  EXPECT_EQ(a.kinetic_translational_J, b.kinetic_translational_J) << "step " << step;
-  EXPECT_EQ(a.kinetic_rotational_J, b.kinetic_rotational_J) << "step " << step;
-  EXPECT_EQ(a.beam_elastic_J, b.beam_elastic_J) << "step " << step;
-  EXPECT_EQ(a.contact_J, b.contact_J) << "step " << step;
-  EXPECT_EQ(a.damping_dissipated_J, b.damping_dissipated_J) << "step " << step;
-  EXPECT_EQ(a.bond_damping_dissipated_J, b.bond_damping_dissipated_J) << "step " << step;
-  EXPECT_EQ(a.contact_dissipated_J, b.contact_dissipated_J) << "step " << step;
-  EXPECT_EQ(a.broken_beams_J, b.broken_beams_J) << "step " << step;
-  EXPECT_EQ(a.external_work_J, b.external_work_J) << "step " << step;
-  EXPECT_EQ(a.contact_onset_J, b.contact_onset_J) << "step " << step;
-  EXPECT_EQ(a.balance_error, b.balance_error) << "step " << step;
-}
-
 /// Every array of the gathered particles equals the one-process run's.
 void expect_same_particles(const ParticleStore& whole, const ParticleStore& one) {
   ASSERT_EQ(whole.size(), one.size());
@@ -72,11 +58,11 @@ void compare_runs(test::JobSetup one, int steps, int every, double margin_scale 
   for (auto& l : loads_split) b.add_load(std::move(l));
   a.start();
   b.start();
-  expect_same_energy(a.energy(), b.energy(), 0);
+  test::expect_same_energy(a.energy(), b.energy(), 0);
   for (int s = 1; s <= steps; ++s) {
     a.step();
     b.step();
-    if (s % every == 0 || s == steps) expect_same_energy(a.energy(), b.energy(), s);
+    if (s % every == 0 || s == steps) test::expect_same_energy(a.energy(), b.energy(), s);
   }
   EXPECT_EQ(a.broken_beams(), b.broken_beams());
   EXPECT_GT(a.broken_beams(), 0u) << "the comparison should cover fracture";
