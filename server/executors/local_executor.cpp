@@ -80,13 +80,14 @@ ExecutionOutcome LocalExecutor::run(const JobRecord& job, const ExecutionContext
   }
   spool_.forget_result(job.id);
 
+  const int ranks = job_resources(spec).ranks;
   ChildSpec cs;
   cs.argv = command(job, spec, ctx.threads, ctx.concurrent_replicas);
   cs.working_dir = dir;
   cs.stdout_path = dir / "stdout.txt";
   cs.stderr_path = dir / "stderr.txt";
   // Every rank of a ranked job runs here and gets the limit on its own: they share the fraction.
-  cs.data_limit_bytes = memory_limit_bytes(spec) / static_cast<std::uint64_t>(std::max(1, job_resources(spec).ranks));
+  cs.data_limit_bytes = memory_limit_bytes(spec) / static_cast<std::uint64_t>(std::max(1, ranks));
   cs.keep_fd = lock.fd();
   spool_.mark_attempt(job.id, job.attempts, "local: " + cs.argv[0] + " " + cs.argv[1] + " ...");
   ChildProcess child(cs);
@@ -111,7 +112,7 @@ ExecutionOutcome LocalExecutor::run(const JobRecord& job, const ExecutionContext
     } else if (!asked && ctx.stop && ctx.stop->load()) {
       // mpirun kills its ranks a second after forwarding SIGTERM, before they can write the
       // checkpoint; SIGUSR2 it forwards and waits, and brisance stops on it as on SIGTERM.
-      child.signal(job_resources(spec).ranks > 1 ? SIGUSR2 : SIGTERM);
+      child.signal(ranks > 1 ? SIGUSR2 : SIGTERM);
       ending.stop_sent = true;
     }
     if (!asked && (ending.cancel_sent || ending.stop_sent)) asked_at = Clock::now();
