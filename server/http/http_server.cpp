@@ -42,9 +42,13 @@ std::string seconds_text(double s) {
 }
 
 // After an early refusal the client may still be sending; reading (and discarding) for a moment
-// before closing lets it see the answer instead of a connection reset.
+// before closing lets it see the answer instead of a connection reset. A close with the client's
+// bytes unread resets the connection, and a client still writing then sees a write error, not the
+// 413: so the byte cap must exceed any body a client plausibly sends without Expect (curl sends
+// up to 1 MB without asking, scripts 10 MB and more). The time cap bounds what a hostile client
+// costs: one 16 KB read after another for at most a second.
 constexpr double kDrainSeconds = 1.0;
-constexpr std::size_t kDrainBytes = 8 << 20;
+constexpr std::size_t kDrainBytes = 64 << 20;
 constexpr std::size_t kReadChunk = 16 << 10;
 // Connections beyond --max-connections that may still ask GET /healthz (anything else gets a
 // 503), so a crowd of slow clients never blinds the liveness probe; beyond these, closed at once.
