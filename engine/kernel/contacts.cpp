@@ -418,10 +418,7 @@ void Contacts::refresh_bonds(const Model& model, const Adjacency& adj) {
 bool Contacts::bonded_now(const Model& m, const Adjacency& adj, std::size_t entry,
                           std::uint32_t i, std::uint32_t j, bool bonds_current) const {
   if (!bonds_current) return adj.bonded(m.beams, i, j);
-  const std::uint32_t k = bond_[entry];
-  if (k == kNoBond) return false;  // beams never heal
-  if (k == kManyBonds) return adj.bonded(m.beams, i, j);
-  return m.beams.intact[k] != 0;
+  return bonded_by(m, adj, bond_[entry], m.beams.intact.data(), i, j);
 }
 
 
@@ -441,34 +438,47 @@ ContactStepStats Contacts::add_forces(Model& m, const Adjacency& adj, bool beams
     }
   }
   if (!bonds_current(m.beams)) refresh_bonds(m, adj);
-  for (auto* v : {&dfx_, &dfy_, &dfz_, &dtx_, &dty_, &dtz_}) v->resize(members_.size());
-  const double *const px = p.px.data(), *const py = p.py.data(), *const pz = p.pz.data(),
-               *const rad = p.radius.data();
+  for (auto* v : {&dfx_, &dfy_, &dfz_, &dtx_, &dty_, &dtz_, &energy_}) v->resize(members_.size());
+  touching_.resize(members_.size());
   ContactStepStats s = blocked_reduce<ContactStepStats>(members_.size(), [&](std::size_t m0,
                                                                              std::size_t m1) {
+    // Every array through a local pointer, the bond test spelled out: the compiler otherwise
+    // reloads each data pointer through the closure for every list entry.
+    const double *const px = p.px.data(), *const py = p.py.data(), *const pz = p.pz.data(),
+                 *const rad = p.radius.data();
+    const std::uint8_t* const intact = m.beams.intact.data();
+    const std::uint32_t* const members = members_.data();
+    const std::uint32_t* const offset = nbr_offset_.data();
     ContactStepStats block;
     for (std::size_t mi = m0; mi < m1; ++mi) {
-      const std::uint32_t i = members_[mi];
+      const std::uint32_t i = members[mi];
       Vec3 f, t, fd, td;
       const std::uint32_t* const nb = neighbours(mi);
+      const std::uint32_t* const bond = bond_.data() + offset[mi];
+      const std::uint32_t entries = offset[mi + 1] - offset[mi];
       const double xi = px[i], yi = py[i], zi = pz[i], ri = rad[i];
-      double power = 0;
-      for (std::uint32_t s = nbr_offset_[mi]; s < nbr_offset_[mi + 1]; ++s) {
-        const std::uint32_t j = nb[s - nbr_offset_[mi]];
+      double power = 0, energy = 0;
+      std::size_t active = 0;
+      for (std::uint32_t e = 0; e < entries; ++e) {
+        const std::uint32_t j = nb[e];
         // A pair apart or bonded adds nothing, so testing that first skips its force
         // evaluation without changing any sum.
         if (surely_apart(px[j] - xi, py[j] - yi, pz[j] - zi, ri + rad[j])) continue;
-        if (bonded_now(m, adj, s, i, j, true)) continue;
+        if (bonded_by(m, adj, bond[e], intact, i, j)) continue;
         const PairLoad l = pair_load(p, params_, i, j);
         if (!l.touching) continue;
         f += l.force_i;
         t += l.torque_i;
         power += l.power_W;
-        ++block.active_pairs;
+        energy += l.energy_J;
+        ++active;
         fd += l.dissipative_force_i;
         td += l.dissipative_torque_i;
       }
+      block.active_pairs += active;
       block.power_sum_W += power;
+      energy_[mi] = energy;
+      touching_[mi] = active > 0;
       p.fx[i] += f.x; p.fy[i] += f.y; p.fz[i] += f.z;
       p.tx[i] += t.x; p.ty[i] += t.y; p.tz[i] += t.z;
       dfx_[mi] = fd.x; dfy_[mi] = fd.y; dfz_[mi] = fd.z;
@@ -484,13 +494,26 @@ ContactStepStats Contacts::add_forces(Model& m, const Adjacency& adj, bool beams
 
 ExactSum Contacts::dissipative_load_rate_sum(const Model& m) const {
   const ParticleStore& p = m.particles;
+  // Local pointers: the exact sum's out-of-line add would otherwise make the compiler reload
+  // every array's data pointer for each member.
+  const std::uint8_t* const touching = touching_.data();
+  const std::uint32_t* const members = members_.data();
+  const double *const dfx = dfx_.data(), *const dfy = dfy_.data(), *const dfz = dfz_.data(),
+               *const dtx = dtx_.data(), *const dty = dty_.data(), *const dtz = dtz_.data();
+  const double *const fx = p.fx.data(), *const fy = p.fy.data(), *const fz = p.fz.data(),
+               *const tx = p.tx.data(), *const ty = p.ty.data(), *const tz = p.tz.data(),
+               *const im = p.inv_mass.data(), *const ii = p.inv_inertia.data();
+  const std::size_t own0 = m.owned.begin, own1 = m.owned_end();
   return blocked_reduce<ExactSum>(dfx_.size(), [&](std::size_t m0, std::size_t m1) {
     ExactSum q;
     for (std::size_t mi = m0; mi < m1; ++mi) {
-      const std::uint32_t i = members_[mi];
-      if (!m.owns(i)) continue;
-      q += p.inv_mass[i] * (dfx_[mi] * p.fx[i] + dfy_[mi] * p.fy[i] + dfz_[mi] * p.fz[i]) +
-           p.inv_inertia[i] * (dtx_[mi] * p.tx[i] + dty_[mi] * p.ty[i] + dtz_[mi] * p.tz[i]);
+      // Without a touching pair the dissipative loads are exactly zero, so is the term, and an
+      // exact sum skips it anyway: not gathering the particle's loads changes no bit.
+      if (!touching[mi]) continue;
+      const std::uint32_t i = members[mi];
+      if (i < own0 || i >= own1) continue;  // Model::owns
+      q += im[i] * (dfx[mi] * fx[i] + dfy[mi] * fy[i] + dfz[mi] * fz[i]) +
+           ii[i] * (dtx[mi] * tx[i] + dty[mi] * ty[i] + dtz[mi] * tz[i]);
     }
     return q;
   }, kSearchBlock);
@@ -518,6 +541,14 @@ ExactSum Contacts::elastic_energy_sum(const Model& m, const Adjacency& adj) cons
       }
       sum += e;
     }
+    return sum;
+  }, kSearchBlock);
+}
+
+ExactSum Contacts::last_elastic_energy_sum() const {
+  return blocked_reduce<ExactSum>(energy_.size(), [&](std::size_t m0, std::size_t m1) {
+    ExactSum sum;
+    for (std::size_t mi = m0; mi < m1; ++mi) sum += energy_[mi];
     return sum;
   }, kSearchBlock);
 }

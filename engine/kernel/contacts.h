@@ -60,6 +60,9 @@ class Contacts {
   /// The owned members' shares of it, each pair counted from both sides (twice the energy), as
   /// an exact sum.
   ExactSum elastic_energy_sum(const Model& m, const Adjacency& adj) const;
+  /// The same sum from the pair energies the last add_forces met on its way: the bits of
+  /// elastic_energy_sum while the positions are still those add_forces saw (the caller knows).
+  ExactSum last_elastic_energy_sum() const;
 
   /// Σ_i S_i·F_i/m_i + T_i·τ_i/I_i over the candidates, W/s: S_i, T_i the dissipative part
   /// (dashpot, friction) of the contact force and torque on i from the last add_forces, F_i, τ_i
@@ -79,7 +82,8 @@ class Contacts {
     members_.clear();
     nbr_offset_.assign(1, 0);
     block_nbr_.clear();
-    for (auto* v : {&dfx_, &dfy_, &dfz_, &dtx_, &dty_, &dtz_}) v->clear();
+    for (auto* v : {&dfx_, &dfy_, &dfz_, &dtx_, &dty_, &dtz_, &energy_}) v->clear();
+    touching_.clear();
   }
 
   /// Members per block of the neighbour search, of its buffers (ListState::block_nbr holds
@@ -155,9 +159,19 @@ class Contacts {
                      bool ends_ordered);
   bool bonded_now(const Model& m, const Adjacency& adj, std::size_t entry, std::uint32_t i,
                   std::uint32_t j, bool bonds_current) const;
+  /// Whether the pair (i, j) whose entry holds `k` (a current bond_ value) is bonded now.
+  static bool bonded_by(const Model& m, const Adjacency& adj, std::uint32_t k,
+                        const std::uint8_t* intact, std::uint32_t i, std::uint32_t j) {
+    if (k == kNoBond) return false;  // beams never heal
+    if (k == kManyBonds) return adj.bonded(m.beams, i, j);
+    return intact[k] != 0;
+  }
 
   /// Per member: the dissipative part of its contact force and torque (last add_forces).
   std::vector<double> dfx_, dfy_, dfz_, dtx_, dty_, dtz_;
+  /// Per member: its pairs' elastic energy, and whether it touched any partner (last add_forces).
+  std::vector<double> energy_;
+  std::vector<std::uint8_t> touching_;
 
   ContactParameters params_;
   double skin_m_;

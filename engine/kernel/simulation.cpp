@@ -59,9 +59,11 @@ void Simulation::compute_forces() {
   }
   for (auto& l : loads_) l->apply(time_s_, model_.particles);
   if (settings_.contacts) contact_rate_ = contacts_.dissipative_load_rate_sum(model_);
+  contact_energy_current_ = settings_.contacts;
 }
 
 void Simulation::renumber(const ParticleRenumbering& r) {
+  contact_energy_current_ = false;
   adj_.build(model_.particles.size(), model_.beams);
   if (!bond_damping_.fx.empty()) bond_damping_.resize(model_.particles.size());
   contacts_.reset();
@@ -170,6 +172,7 @@ void Simulation::compact_beams() {
 
 void Simulation::step() {
   if (!started_) start();
+  contact_energy_current_ = false;  // the drift moves what the last contact pass saw
   const KickSums first = kick_drift();
   damping_dissipated_J_ += first.mass_damping_J;
   bond_damping_dissipated_J_ += first.bond_damping_J;
@@ -229,7 +232,9 @@ EnergyAccount Simulation::energy() {
   sums[kTranslational] = k.translational;
   sums[kRotational] = k.rotational;
   sums[kBeam] = owned_beam_elastic_energy(model_, adj_);
-  if (settings_.contacts) sums[kContact] = contacts_.elastic_energy_sum(model_, adj_);
+  if (settings_.contacts)
+    sums[kContact] = contact_energy_current_ ? contacts_.last_elastic_energy_sum()
+                                             : contacts_.elastic_energy_sum(model_, adj_);
   sums[kDamping] = damping_dissipated_J_;
   sums[kBondDamping] = bond_damping_dissipated_J_;
   sums[kContactPower] = contact_power_kicks_W_;

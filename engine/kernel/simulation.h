@@ -163,6 +163,9 @@ class Simulation {
   double initial_total_J_ = 0;
   double energy_scale_J_ = 0;
   bool started_ = false;
+  /// The positions are still those of the last contact pass, so its pair energies are the
+  /// contact account (energy() after a step, the usual case, then skips a second pass).
+  bool contact_energy_current_ = false;
 };
 
 }  // namespace brisance

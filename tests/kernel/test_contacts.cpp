@@ -183,6 +183,8 @@ void compare_with_reference(int threads) {
   EXPECT_GT(sr.active_pairs, 1000u);
   expect_same(outcome(a.particles, sa, contacts.elastic_energy(a, adj_a)),
               outcome(r.particles, sr, ref.elastic_energy(r, adj_r, c)), "first build");
+  // The energy the pass met on its way is the separate energy pass to the bit.
+  EXPECT_TRUE(contacts.last_elastic_energy_sum() == contacts.elastic_energy_sum(a, adj_a));
 
   // Beams break between candidates: no rebuild, the bonded entries must notice.
   const std::size_t newly = break_beams_between_candidates(a, 7);
@@ -197,6 +199,7 @@ void compare_with_reference(int threads) {
   EXPECT_GT(sr2.active_pairs, sr.active_pairs);
   expect_same(outcome(a.particles, sa2, contacts.elastic_energy(a, adj_a)),
               outcome(r.particles, sr2, ref.elastic_energy(r, adj_r, c)), "beams broke after build");
+  EXPECT_TRUE(contacts.last_elastic_energy_sum() == contacts.elastic_energy_sum(a, adj_a));
 
   // Compaction renumbers the beams: the energy read between steps and the next pass must still
   // see the same bonds.
@@ -215,6 +218,7 @@ void compare_with_reference(int threads) {
   EXPECT_EQ(contacts.rebuilds(), rebuilds);
   expect_same(outcome(a.particles, sa3, contacts.elastic_energy(a, adj_a)),
               outcome(r.particles, sr3, ref.elastic_energy(r, adj_r, c)), "after compaction");
+  EXPECT_TRUE(contacts.last_elastic_energy_sum() == contacts.elastic_energy_sum(a, adj_a));
   omp_set_num_threads(omp_get_num_procs());
 }
 
