@@ -459,21 +459,34 @@ ContactStepStats Contacts::add_forces(Model& m, const Adjacency& adj, bool beams
       const double xi = px[i], yi = py[i], zi = pz[i], ri = rad[i];
       double power = 0, energy = 0;
       std::size_t active = 0;
-      for (std::uint32_t e = 0; e < entries; ++e) {
-        const std::uint32_t j = nb[e];
-        // A pair apart or bonded adds nothing, so testing that first skips its force
-        // evaluation without changing any sum.
-        if (surely_apart(px[j] - xi, py[j] - yi, pz[j] - zi, ri + rad[j])) continue;
-        if (bonded_by(m, adj, bond[e], intact, i, j)) continue;
-        const PairLoad l = pair_load(p, params_, i, j);
-        if (!l.touching) continue;
-        f += l.force_i;
-        t += l.torque_i;
-        power += l.power_W;
-        energy += l.energy_J;
-        ++active;
-        fd += l.dissipative_force_i;
-        td += l.dissipative_torque_i;
+      // A pair apart or bonded adds nothing, so testing that first skips its force evaluation
+      // without changing any sum. The distance test runs branch-free over a run of entries and
+      // keeps the near ones in order (whether a neighbour is near is a coin flip for the
+      // branch predictor: two thirds of a fracturing run's entries are near but not touching);
+      // the rest follow entry by entry, so the sums keep their order.
+      constexpr std::uint32_t kRun = 64;
+      std::uint32_t near[kRun];
+      for (std::uint32_t e0 = 0; e0 < entries; e0 += kRun) {
+        const std::uint32_t e1 = std::min(entries, e0 + kRun);
+        std::uint32_t n_near = 0;
+        for (std::uint32_t e = e0; e < e1; ++e) {
+          const std::uint32_t j = nb[e];
+          near[n_near] = e;
+          n_near += !surely_apart(px[j] - xi, py[j] - yi, pz[j] - zi, ri + rad[j]);
+        }
+        for (std::uint32_t x = 0; x < n_near; ++x) {
+          const std::uint32_t e = near[x], j = nb[e];
+          if (bonded_by(m, adj, bond[e], intact, i, j)) continue;
+          const PairLoad l = pair_load(p, params_, i, j);
+          if (!l.touching) continue;
+          f += l.force_i;
+          t += l.torque_i;
+          power += l.power_W;
+          energy += l.energy_J;
+          ++active;
+          fd += l.dissipative_force_i;
+          td += l.dissipative_torque_i;
+        }
       }
       block.active_pairs += active;
       block.power_sum_W += power;
