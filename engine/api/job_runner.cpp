@@ -595,6 +595,7 @@ ReplicaWork JobRunner::run_replica(int rep, bool deferred, int threads) {
   loop.t_end_s = t_end_s_;
   loop.max_energy_error = job_["run"]["max_energy_error"].get<double>();
   loop.check_every_steps = 50;
+  loop.energy_wanted_at = [&](std::uint64_t step) { return history_at.due(step); };
   auto last_checkpoint = clock_type::now();
   // Over ranks a stop or a checkpoint must happen at the same step on every rank: the signals
   // and rank 0's wall clock are agreed on at each check, and acted on right after it.

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "engine/kernel/beam_chunk.h"
+#include "engine/kernel/beam_energy.h"
 #include "engine/kernel/bond_damping.h"
 #include "engine/kernel/owner_blocks.h"
 #include "engine/kernel/parallel.h"
@@ -119,7 +120,7 @@ struct DampingAccumulators {
 template <bool kDamped>
 BeamPassTotals beam_pass_impl(Model& m, const Adjacency& adj, bool allow_fracture,
                              double contact_stiffness_N_m, BondDampingSums* damping,
-                             BeamPassScratch& scratch) {
+                             BeamPassScratch& scratch, bool sum_energy) {
   ParticleStore& p = m.particles;
   BeamStore& b = m.beams;
   const PassConstants c(m);
@@ -167,6 +168,7 @@ BeamPassTotals beam_pass_impl(Model& m, const Adjacency& adj, bool allow_fractur
     }
     BeamChunk ch;
     BeamChunkDamping dm;
+    double energy_J[kBeamChunk];
     // The owner order groups beams by i: i's loads are summed in registers over its run of
     // beams and added once. j's are added to memory directly.
     std::uint32_t run_i = static_cast<std::uint32_t>(p0);
@@ -190,6 +192,9 @@ BeamPassTotals beam_pass_impl(Model& m, const Adjacency& adj, bool allow_fractur
     for (std::uint32_t a0 = adj.first[p0]; a0 < a_end; a0 += kBeamChunk) {
       const int count = static_cast<int>(std::min<std::uint32_t>(kBeamChunk, a_end - a0));
       chunk_loads<kDamped>(owner_in, ord ? ord + a0 : nullptr, a0, count, ch, dm);
+      // While the chunk's particles are in cache; summed below in owner order over the beams
+      // that hold, as owned_beam_elastic_energy sums them.
+      if (sum_energy) beam_chunk_energies(m, ord ? ord + a0 : nullptr, a0, count, energy_J);
       for (int l = 0; l < count; ++l) {
         const std::uint32_t k = ord ? ord[a0 + l] : a0 + l;
         const std::uint32_t i = i_of[k], j = j_of[k];
@@ -211,6 +216,7 @@ BeamPassTotals beam_pass_impl(Model& m, const Adjacency& adj, bool allow_fractur
           if (local) tg[j] |= tag::lost_beam;
           continue;
         }
+        if (sum_energy) s.elastic_energy_J += energy_J[l];
         sfx += ch.fx[l]; sfy += ch.fy[l]; sfz += ch.fz[l];
         stx += ch.tix[l]; sty += ch.tiy[l]; stz += ch.tiz[l];
         if constexpr (kDamped) {
@@ -294,7 +300,7 @@ BeamPassTotals beam_pass_impl(Model& m, const Adjacency& adj, bool allow_fractur
 
 BeamPassTotals beam_pass(Model& m, const Adjacency& adj, bool allow_fracture,
                          double contact_stiffness_N_m, BondDampingSums* damping,
-                         BeamPassScratch* scratch) {
+                         BeamPassScratch* scratch, bool sum_elastic_energy) {
   BeamPassScratch local;
   BeamPassScratch& buffers = scratch ? *scratch : local;
   if (m.material.bond_damping_per_s > 0) {
@@ -305,9 +311,11 @@ BeamPassTotals beam_pass(Model& m, const Adjacency& adj, bool allow_fracture,
     } else if (damping->fx.size() != m.particles.size()) {
       damping->resize(m.particles.size());
     }
-    return beam_pass_impl<true>(m, adj, allow_fracture, contact_stiffness_N_m, damping, buffers);
+    return beam_pass_impl<true>(m, adj, allow_fracture, contact_stiffness_N_m, damping, buffers,
+                                sum_elastic_energy);
   }
-  return beam_pass_impl<false>(m, adj, allow_fracture, contact_stiffness_N_m, nullptr, buffers);
+  return beam_pass_impl<false>(m, adj, allow_fracture, contact_stiffness_N_m, nullptr, buffers,
+                               sum_elastic_energy);
 }
 
 BeamPassStats compute_beam_pass(Model& m, BeamResults& out, bool allow_fracture,

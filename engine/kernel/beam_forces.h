@@ -131,11 +131,15 @@ struct BeamPassStats {
   /// half of the last step, so its booked energy is U(x_{n+1}) + ½Δt·P: without that term
   /// every break creates ½Δt·|P| (an O(Δt) balance error that grew to 10 % in mild expansions).
   double broken_power_W = 0;
+  /// With beam_pass's sum_elastic_energy: the elastic energy of the owned beams that hold, J
+  /// (what owned_beam_elastic_energy gives after the pass).
+  double elastic_energy_J = 0;
   BeamPassStats& operator+=(const BeamPassStats& o) {
     newly_broken += o.newly_broken;
     broken_energy_J += o.broken_energy_J;
     contact_onset_J += o.contact_onset_J;
     broken_power_W += o.broken_power_W;
+    elastic_energy_J += o.elastic_energy_J;
     return *this;
   }
 };
@@ -161,16 +165,19 @@ struct BeamPassScratch {
 struct BeamPassTotals {
   std::uint64_t newly_broken = 0;
   ExactSum broken_energy_J, contact_onset_J, broken_power_W;
+  /// Each owner block's sum added exactly: the bits of owned_beam_elastic_energy.
+  ExactSum elastic_energy_J;
   BeamPassTotals& operator+=(const BeamPassStats& s) {
     newly_broken += s.newly_broken;
     broken_energy_J += s.broken_energy_J;
     contact_onset_J += s.contact_onset_J;
     broken_power_W += s.broken_power_W;
+    elastic_energy_J += s.elastic_energy_J;
     return *this;
   }
   operator BeamPassStats() const {
     return {newly_broken, broken_energy_J.value(), contact_onset_J.value(),
-            broken_power_W.value()};
+            broken_power_W.value(), elastic_energy_J.value()};
   }
 };
 
@@ -187,9 +194,11 @@ struct BeamPassTotals {
 /// dashpot at the particles' current velocities, and `damping`, when given, receives their
 /// per-particle sums (resized to the particle count); undamped, it is not touched.
 /// `scratch` holds the crossing beams' loads between the two phases (a local one when null).
+/// `sum_elastic_energy` also sums the holding beams' elastic energy (BeamPassTotals), from the
+/// chunks the pass has just read, for the energy account of the step.
 BeamPassTotals beam_pass(Model& m, const Adjacency& adj, bool allow_fracture,
                          double contact_stiffness_N_m = 0, BondDampingSums* damping = nullptr,
-                         BeamPassScratch* scratch = nullptr);
+                         BeamPassScratch* scratch = nullptr, bool sum_elastic_energy = false);
 
 /// Reference form of the same pass (tests, verification): each intact beam's loads into `out`,
 /// one entry per beam (bond damping included), breaking beams as beam_pass does. Broken beams

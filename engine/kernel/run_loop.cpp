@@ -59,6 +59,9 @@ RunOutcome run_until(Simulation& sim, const RunLoopSettings& s, const RunOutcome
     if (!check() || !hook()) return out;
   }
   while (sim.steps() < total) {
+    const std::uint64_t next = sim.steps() + 1;
+    if (next % every == 0 || next == total || (s.energy_wanted_at && s.energy_wanted_at(next)))
+      sim.request_energy_account();
     sim.step();
     if ((sim.steps() % every == 0 || sim.steps() == total) && !check()) return out;
     if (!hook()) return out;

@@ -25,6 +25,10 @@ struct RunLoopSettings {
   /// exact steps. Keep it cheap when it has nothing to do. Return false to stop the run as
   /// interrupted (a checkpoint was written).
   std::function<bool(Simulation&, const RunOutcome& so_far)> at_step;
+  /// Whether at_step will ask for an energy account after step n (history rows): the step's
+  /// beam pass then sums the beams' energy on the way (Simulation::request_energy_account).
+  /// Only a saving: an account asked for without it is computed all the same.
+  std::function<bool(std::uint64_t n)> energy_wanted_at;
 };
 
 enum class RunStatus { completed, unstable, non_finite, cancelled, interrupted };

@@ -39,7 +39,10 @@ void Simulation::compute_forces() {
   const BeamPassTotals s =
       beam_pass(model_, adj_, settings_.fracture && started_,
                 settings_.contacts ? contacts_.parameters().stiffness_N_m : 0.0, &bond_damping_,
-                &beam_scratch_);
+                &beam_scratch_, energy_requested_);
+  if (energy_requested_) beam_energy_J_ = s.elastic_energy_J;
+  beam_energy_current_ = energy_requested_;
+  energy_requested_ = false;
   if (exchange_) exchange_->refresh_ghost_tags(model_);
   contact_onset_J_ += s.contact_onset_J;
   broken_total_ += s.newly_broken;
@@ -63,7 +66,7 @@ void Simulation::compute_forces() {
 }
 
 void Simulation::renumber(const ParticleRenumbering& r) {
-  contact_energy_current_ = false;
+  contact_energy_current_ = beam_energy_current_ = false;
   adj_.build(model_.particles.size(), model_.beams);
   if (!bond_damping_.fx.empty()) bond_damping_.resize(model_.particles.size());
   contacts_.reset();
@@ -71,6 +74,7 @@ void Simulation::renumber(const ParticleRenumbering& r) {
 }
 
 void Simulation::start() {
+  energy_requested_ = true;  // the account that opens the balance follows at once
   compute_forces();
   started_ = true;
   const EnergyAccount e = energy();
@@ -172,7 +176,8 @@ void Simulation::compact_beams() {
 
 void Simulation::step() {
   if (!started_) start();
-  contact_energy_current_ = false;  // the drift moves what the last contact pass saw
+  // The drift moves what the last passes saw.
+  contact_energy_current_ = beam_energy_current_ = false;
   const KickSums first = kick_drift();
   damping_dissipated_J_ += first.mass_damping_J;
   bond_damping_dissipated_J_ += first.bond_damping_J;
@@ -231,7 +236,7 @@ EnergyAccount Simulation::energy() {
   std::vector<ExactSum> sums(kLoads + loads_.size());
   sums[kTranslational] = k.translational;
   sums[kRotational] = k.rotational;
-  sums[kBeam] = owned_beam_elastic_energy(model_, adj_);
+  sums[kBeam] = beam_energy_current_ ? beam_energy_J_ : owned_beam_elastic_energy(model_, adj_);
   if (settings_.contacts)
     sums[kContact] = contact_energy_current_ ? contacts_.last_elastic_energy_sum()
                                              : contacts_.elastic_energy_sum(model_, adj_);

@@ -98,6 +98,9 @@ class Simulation {
   /// energy accounts (the balance is measured against this state).
   void start();
   void step();
+  /// The caller will ask for energy() right after the next step: its beam pass then sums the
+  /// beams' elastic energy on the way, and energy() needs no pass of its own over the beams.
+  void request_energy_account() { energy_requested_ = true; }
 
   double time_s() const { return time_s_; }
   std::uint64_t steps() const { return steps_; }
@@ -166,6 +169,10 @@ class Simulation {
   /// The positions are still those of the last contact pass, so its pair energies are the
   /// contact account (energy() after a step, the usual case, then skips a second pass).
   bool contact_energy_current_ = false;
+  /// The same for the beams: the last beam pass summed their energy (request_energy_account)
+  /// and nothing has moved since.
+  bool energy_requested_ = false, beam_energy_current_ = false;
+  ExactSum beam_energy_J_;
 };
 
 }  // namespace brisance

@@ -165,4 +165,44 @@ TEST(BeamPass, SameBitsForAnyThreadCountBlockSizeAndBeamOrder) {
   }
 }
 
+TEST(BeamPass, ElasticEnergySummedOnTheWayIsTheEnergyPasssToTheBit) {
+  for (const bool shuffle : {false, true}) {
+    for (const int threads : {1, 2}) {
+      Model m = deformed_block(30.0);
+      if (shuffle) {  // the explicit owner order
+        BeamStore& b = m.beams;
+        std::reverse(b.i.begin(), b.i.end());
+        std::reverse(b.j.begin(), b.j.end());
+        std::reverse(b.rest_length.begin(), b.rest_length.end());
+        std::reverse(b.ax.begin(), b.ax.end());
+        std::reverse(b.ay.begin(), b.ay.end());
+        std::reverse(b.az.begin(), b.az.end());
+        std::reverse(b.stiffness_factor.begin(), b.stiffness_factor.end());
+        std::reverse(b.intact.begin(), b.intact.end());
+      }
+      // Uneven stiffness factors, so a rounding of their product with the section shows.
+      for (std::size_t k = 0; k < m.beams.size(); ++k)
+        m.beams.stiffness_factor[k] = 1.0f + 0.37f * static_cast<float>(k % 7);
+      Adjacency adj;
+      adj.build(m.particles.size(), m.beams, kSmallBlock);
+      const int before = omp_get_max_threads();
+      omp_set_num_threads(threads);
+      const BeamPassTotals pass = beam_pass(m, adj, true, 0, nullptr, nullptr, true);
+      const ExactSum after = owned_beam_elastic_energy(m, adj);  // beams broken by the pass excluded
+      omp_set_num_threads(before);
+      EXPECT_GT(pass.newly_broken, 0u);
+      EXPECT_GT(after.value(), 0);
+#if defined(__FMA__)
+      EXPECT_NEAR(pass.elastic_energy_J.value(), after.value(), 1e-12 * after.value());
+#else
+      EXPECT_TRUE(pass.elastic_energy_J == after)
+          << (shuffle ? "shuffled, " : "sorted, ") << threads << " threads: "
+          << pass.elastic_energy_J.value() << " against " << after.value();
+#endif
+      // Not asked for, not summed.
+      EXPECT_EQ(beam_pass(m, adj, true).elastic_energy_J.value(), 0.0);
+    }
+  }
+}
+
 }  // namespace

@@ -116,4 +116,38 @@ TEST(EnergyAccounts, InelasticCollisionBooksItsDissipation) {
   EXPECT_LT(e.balance_error, 2e-3);
 }
 
+// An account asked for ahead (request_energy_account: beam and contact energy from the step's
+// own passes) and one computed by its own passes hold the same bits, step after step of a
+// fracturing, colliding block.
+TEST(EnergyAccounts, AnAccountAskedForAheadHasTheBitsOfItsOwnPasses) {
+  auto block = [] {
+    Model m = verify::fcc_block(6, 6, 6, 1e-4, verify::reference_material());
+    m.material.strain_threshold = 2e-4;
+    for (std::size_t i = 0; i < m.particles.size(); ++i) {
+      m.particles.vx[i] = 2.0 * std::sin(3e4 * m.particles.pz[i]);
+      m.particles.vz[i] = -1.5 * std::cos(2e4 * m.particles.px[i]);
+    }
+    return m;
+  };
+  Model a = block(), b = block();
+  const SimulationSettings set{.dt_s = 0.5 * dt_crit(a), .fracture = true, .contacts = true};
+  Simulation ahead(a, set), own(b, set);
+  ahead.start();
+  own.start();
+  std::size_t compared = 0;
+  for (int s = 1; s <= 400; ++s) {
+    const bool account = s % 7 == 0;
+    if (account) ahead.request_energy_account();
+    ahead.step();
+    own.step();
+    const nlohmann::json x = ahead.energy().to_json(), y = own.energy().to_json();
+    EXPECT_EQ(x.dump(), y.dump()) << "step " << s << (account ? " (asked for ahead)" : "");
+    compared += account;
+  }
+  EXPECT_GT(compared, 50u);
+  EXPECT_GT(ahead.broken_beams(), 0u);
+  EXPECT_GT(ahead.contacts().candidates(), 0u);
+  EXPECT_GT(own.energy().contact_J, 0);
+}
+
 }  // namespace
