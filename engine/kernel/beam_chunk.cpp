@@ -70,7 +70,12 @@ BeamChunkInput::BeamChunkInput(const Model& m, bool allow)
       wz(m.particles.wz.data()),
       inv_mass(m.particles.inv_mass.data()),
       inv_inertia(m.particles.inv_inertia.data()),
-      bond_damping_per_s(m.material.bond_damping_per_s) {}
+      bond_damping_per_s(m.material.bond_damping_per_s),
+      E(m.section.E_Pa),
+      G(m.section.G_Pa),
+      A(m.section.area()),
+      I(m.section.I()),
+      Ic(m.section.Ic()) {}
 
 namespace {
 
@@ -148,19 +153,27 @@ template <class Loads, class Lanes>
   add_loads(l, c, out);
 }
 
-/// Lane c of a gathered chunk: the arithmetic of chord() and lane(), in the same order.
+/// Lane c of a gathered chunk: the arithmetic of chord() and lane(), in the same order; with
+/// kEnergy also its elastic energy, with the (factor / L0) · E · A rounding of beam_stiffness.
+template <bool kEnergy>
 [[gnu::always_inline]] inline void gathered_lane(const BeamChunkInput& in, const BeamLanes& g,
-                                                 const BeamRowLanes& r, int c, BeamChunk& out) {
+                                                 const BeamRowLanes& r, int c, BeamChunk& out,
+                                                 double* energy_J) {
   const BeamDeformation d = beam_deformation_from_root(
       Vec3{g.dx[c], g.dy[c], g.dz[c]}, g.root[c], Quat{g.qiw[c], g.qix[c], g.qiy[c], g.qiz[c]},
       Quat{g.qjw[c], g.qjx[c], g.qjy[c], g.qjz[c]}, Vec3{r.ax[c], r.ay[c], r.az[c]});
   loads_and_state(in, d, r.L0[c], r.factor[c], r.intact[c] != 0, c, out);
+  if constexpr (kEnergy) {
+    const double f = static_cast<double>(r.factor[c]) / r.L0[c];
+    energy_J[c] = beam_energy_J(d, r.L0[c], {f * in.E * in.A, f * in.E * in.I, f * in.G * in.Ic});
+  }
 }
 
 /// Gathers the particle data of beams id(c) into `g`, then computes the lanes.
-template <class BeamId>
+template <bool kEnergy, class BeamId>
 [[gnu::always_inline]] inline void gathered_chunk(const BeamChunkInput& in, BeamId id, int count,
-                                                  const BeamRowLanes& rows, BeamChunk& out) {
+                                                  const BeamRowLanes& rows, BeamChunk& out,
+                                                  double* energy_J) {
   BeamLanes g;
   for (int c = 0; c < count; ++c) {
     const std::size_t k = id(c);
@@ -179,20 +192,23 @@ template <class BeamId>
     g.root[c] = g.dx[c] * g.dx[c] + g.dy[c] * g.dy[c] + g.dz[c] * g.dz[c];
   square_roots(g.root, count);
 #pragma omp simd
-  for (int c = 0; c < count; ++c) gathered_lane(in, g, rows, c, out);
+  for (int c = 0; c < count; ++c) gathered_lane<kEnergy>(in, g, rows, c, out, energy_J);
 }
 
 /// Consecutive beams k0...: their rows are read in place.
+template <bool kEnergy>
 [[gnu::always_inline]] inline void chunk_run(const BeamChunkInput& in, std::size_t k0, int count,
-                                             BeamChunk& out) {
+                                             BeamChunk& out, double* energy_J) {
   const BeamRowLanes rows{in.ax + k0, in.ay + k0, in.az + k0, in.rest_length + k0,
                           in.stiffness_factor + k0, in.intact + k0};
-  gathered_chunk(in, [k0](int c) -> std::size_t { return k0 + c; }, count, rows, out);
+  gathered_chunk<kEnergy>(in, [k0](int c) -> std::size_t { return k0 + c; }, count, rows, out,
+                          energy_J);
 }
 
 /// Beams ids[c]: their rows are copied into lanes first.
+template <bool kEnergy>
 [[gnu::always_inline]] inline void chunk_ids(const BeamChunkInput& in, const std::uint32_t* ids,
-                                             int count, BeamChunk& out) {
+                                             int count, BeamChunk& out, double* energy_J) {
   BeamRowCopies copy;
   for (int c = 0; c < count; ++c) {
     const std::uint32_t k = ids[c];
@@ -202,7 +218,8 @@ template <class BeamId>
     copy.intact[c] = in.intact[k];
   }
   const BeamRowLanes rows{copy.ax, copy.ay, copy.az, copy.L0, copy.factor, copy.intact};
-  gathered_chunk(in, [ids](int c) -> std::size_t { return ids[c]; }, count, rows, out);
+  gathered_chunk<kEnergy>(in, [ids](int c) -> std::size_t { return ids[c]; }, count, rows, out,
+                          energy_J);
 }
 
 template <class BeamId>
@@ -227,9 +244,18 @@ __attribute__((target_clones("avx2", "default"))) void compute_beam_chunk(
     const BeamChunkInput& in, const std::uint32_t* ids, std::size_t k0, int count,
     BeamChunk& out) {
   if (ids)
-    chunk_ids(in, ids, count, out);
+    chunk_ids<false>(in, ids, count, out, nullptr);
   else
-    chunk_run(in, k0, count, out);
+    chunk_run<false>(in, k0, count, out, nullptr);
+}
+
+__attribute__((target_clones("avx2", "default"))) void compute_beam_chunk_with_energy(
+    const BeamChunkInput& in, const std::uint32_t* ids, std::size_t k0, int count,
+    BeamChunk& out, double* energy_J) {
+  if (ids)
+    chunk_ids<true>(in, ids, count, out, energy_J);
+  else
+    chunk_run<true>(in, k0, count, out, energy_J);
 }
 
 __attribute__((target_clones("avx2", "default"))) void compute_damped_beam_chunk(

@@ -44,6 +44,8 @@ struct BeamChunkInput {
   // Bond damping (bond_damping.h); read only when bond_damping_per_s > 0.
   const double *vx, *vy, *vz, *wx, *wy, *wz, *inv_mass, *inv_inertia;
   double bond_damping_per_s;
+  /// The section's factors apart, for the elastic energy with beam_stiffness's rounding.
+  double E, G, A, I, Ic;
   BeamChunkInput(const Model& m, bool allow_fracture);
 };
 
@@ -51,6 +53,11 @@ struct BeamChunkInput {
 /// Undamped material only (bond_damping_per_s = 0).
 void compute_beam_chunk(const BeamChunkInput& in, const std::uint32_t* ids, std::size_t k0,
                         int count, BeamChunk& out);
+
+/// compute_beam_chunk, and energy_J[c] = lane c's elastic energy from the same deformation
+/// (broken or not; the bits of beam_energy_J with beam_stiffness, lane by lane).
+void compute_beam_chunk_with_energy(const BeamChunkInput& in, const std::uint32_t* ids,
+                                    std::size_t k0, int count, BeamChunk& out, double* energy_J);
 
 /// The same with bond damping: `out` holds elastic plus damping loads, `damping` their damping
 /// part.

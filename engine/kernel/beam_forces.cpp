@@ -191,10 +191,15 @@ BeamPassTotals beam_pass_impl(Model& m, const Adjacency& adj, bool allow_fractur
     const std::uint32_t a_end = adj.first[p1];
     for (std::uint32_t a0 = adj.first[p0]; a0 < a_end; a0 += kBeamChunk) {
       const int count = static_cast<int>(std::min<std::uint32_t>(kBeamChunk, a_end - a0));
-      chunk_loads<kDamped>(owner_in, ord ? ord + a0 : nullptr, a0, count, ch, dm);
-      // While the chunk's particles are in cache; summed below in owner order over the beams
-      // that hold, as owned_beam_elastic_energy sums them.
-      if (sum_energy) beam_chunk_energies(m, ord ? ord + a0 : nullptr, a0, count, energy_J);
+      // The energies are summed below in owner order over the beams that hold, as
+      // owned_beam_elastic_energy sums them; undamped, from the loads' own deformations.
+      const std::uint32_t* const ids = ord ? ord + a0 : nullptr;
+      if (!kDamped && sum_energy) {
+        compute_beam_chunk_with_energy(owner_in, ids, a0, count, ch, energy_J);
+      } else {
+        chunk_loads<kDamped>(owner_in, ids, a0, count, ch, dm);
+        if (sum_energy) beam_chunk_energies(m, ids, a0, count, energy_J);
+      }
       for (int l = 0; l < count; ++l) {
         const std::uint32_t k = ord ? ord[a0 + l] : a0 + l;
         const std::uint32_t i = i_of[k], j = j_of[k];

@@ -119,10 +119,11 @@ TEST(EnergyAccounts, InelasticCollisionBooksItsDissipation) {
 // An account asked for ahead (request_energy_account: beam and contact energy from the step's
 // own passes) and one computed by its own passes hold the same bits, step after step of a
 // fracturing, colliding block.
-TEST(EnergyAccounts, AnAccountAskedForAheadHasTheBitsOfItsOwnPasses) {
-  auto block = [] {
+void expect_accounts_asked_ahead_equal_their_own(double bond_damping_per_s) {
+  auto block = [&] {
     Model m = verify::fcc_block(6, 6, 6, 1e-4, verify::reference_material());
     m.material.strain_threshold = 2e-4;
+    m.material.bond_damping_per_s = bond_damping_per_s;
     for (std::size_t i = 0; i < m.particles.size(); ++i) {
       m.particles.vx[i] = 2.0 * std::sin(3e4 * m.particles.pz[i]);
       m.particles.vz[i] = -1.5 * std::cos(2e4 * m.particles.px[i]);
@@ -148,6 +149,13 @@ TEST(EnergyAccounts, AnAccountAskedForAheadHasTheBitsOfItsOwnPasses) {
   EXPECT_GT(ahead.broken_beams(), 0u);
   EXPECT_GT(ahead.contacts().candidates(), 0u);
   EXPECT_GT(own.energy().contact_J, 0);
+}
+
+TEST(EnergyAccounts, AnAccountAskedForAheadHasTheBitsOfItsOwnPasses) {
+  expect_accounts_asked_ahead_equal_their_own(0);
+}
+TEST(EnergyAccounts, AnAccountAskedForAheadHasTheBitsOfItsOwnPassesWithBondDamping) {
+  expect_accounts_asked_ahead_equal_their_own(1e5);  // the damped pass's separate energy lanes
 }
 
 }  // namespace
