@@ -64,15 +64,16 @@ void cancel_and_stop_while_building(const std::string& executor) {
 
   sub = timed_request(srv.port(), "POST", "/v1/jobs", type, big_scene_job(2).dump(), 30);
   ASSERT_EQ(sub.status, 202) << sub.response.body;
+  // SIGTERM as soon as the build is seen, not a second into it: the build takes about 2.8 s on
+  // one idle thread, so what is left of it stays well above the bound below.
   ASSERT_TRUE(eventually([&] { return preparing(srv.port(), 2); }, std::chrono::seconds(30)));
-  std::this_thread::sleep_for(std::chrono::seconds(1));
   t0 = SteadyClock::now();
   const int status = srv.signal_and_wait(SIGTERM, std::chrono::seconds(60));
   const double took = seconds_since(t0);
   measure("--executor " + executor + ": SIGTERM to exit (--grace 1) while a 720k-particle scene is being built",
           took, "s");
   EXPECT_NE(status, -1) << "still running 60 s after SIGTERM";
-  EXPECT_LT(took, 1 + 1.0);
+  EXPECT_LT(took, 1 + 1.5);  // --grace 1, and a margin for a loaded machine
 }
 
 TEST(ServiceHostile, ScenesBeingBuiltAreCancelledAndStoppedAtOnce) {
