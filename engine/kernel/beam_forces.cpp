@@ -4,7 +4,6 @@
 #include <cmath>
 
 #include "engine/kernel/beam_chunk.h"
-#include "engine/kernel/beam_energy.h"
 #include "engine/kernel/bond_damping.h"
 #include "engine/kernel/owner_blocks.h"
 #include "engine/kernel/parallel.h"
@@ -169,6 +168,7 @@ BeamPassTotals beam_pass_impl(Model& m, const Adjacency& adj, bool allow_fractur
     BeamChunk ch;
     BeamChunkDamping dm;
     double energy_J[kBeamChunk];
+    BeamChunk energy_ch;  // damped passes' energy lanes only
     // The owner order groups beams by i: i's loads are summed in registers over its run of
     // beams and added once. j's are added to memory directly.
     std::uint32_t run_i = static_cast<std::uint32_t>(p0);
@@ -192,13 +192,14 @@ BeamPassTotals beam_pass_impl(Model& m, const Adjacency& adj, bool allow_fractur
     for (std::uint32_t a0 = adj.first[p0]; a0 < a_end; a0 += kBeamChunk) {
       const int count = static_cast<int>(std::min<std::uint32_t>(kBeamChunk, a_end - a0));
       // The energies are summed below in owner order over the beams that hold, as
-      // owned_beam_elastic_energy sums them; undamped, from the loads' own deformations.
+      // owned_beam_elastic_energy sums them; undamped, from the loads' own deformations
+      // (damped, the undamped lanes are computed once more for them, in a chunk of their own).
       const std::uint32_t* const ids = ord ? ord + a0 : nullptr;
       if (!kDamped && sum_energy) {
         compute_beam_chunk_with_energy(owner_in, ids, a0, count, ch, energy_J);
       } else {
         chunk_loads<kDamped>(owner_in, ids, a0, count, ch, dm);
-        if (sum_energy) beam_chunk_energies(m, ids, a0, count, energy_J);
+        if (sum_energy) compute_beam_chunk_with_energy(owner_in, ids, a0, count, energy_ch, energy_J);
       }
       for (int l = 0; l < count; ++l) {
         const std::uint32_t k = ord ? ord[a0 + l] : a0 + l;

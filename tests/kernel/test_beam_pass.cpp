@@ -30,6 +30,18 @@ Model deformed_block(double amplitude = 1.0) {
   return m;
 }
 
+/// The store's beams in reverse order: no longer sorted by i, so the owner order is explicit.
+void reverse_beams(BeamStore& b) {
+  std::reverse(b.i.begin(), b.i.end());
+  std::reverse(b.j.begin(), b.j.end());
+  std::reverse(b.rest_length.begin(), b.rest_length.end());
+  std::reverse(b.ax.begin(), b.ax.end());
+  std::reverse(b.ay.begin(), b.ay.end());
+  std::reverse(b.az.begin(), b.az.end());
+  std::reverse(b.stiffness_factor.begin(), b.stiffness_factor.end());
+  std::reverse(b.intact.begin(), b.intact.end());
+}
+
 struct Sums {
   std::vector<double> f, t;
   std::vector<std::uint32_t> tag;
@@ -121,17 +133,7 @@ TEST(BeamPass, ForcesBalanceAndVanishAtRest) {
 TEST(BeamPass, SameBitsForAnyThreadCountBlockSizeAndBeamOrder) {
   auto run = [](int threads, std::size_t block, bool shuffle) {
     Model m = deformed_block(30.0);
-    if (shuffle) {  // an unsorted store takes the explicit owner order
-      BeamStore& b = m.beams;
-      std::reverse(b.i.begin(), b.i.end());
-      std::reverse(b.j.begin(), b.j.end());
-      std::reverse(b.rest_length.begin(), b.rest_length.end());
-      std::reverse(b.ax.begin(), b.ax.end());
-      std::reverse(b.ay.begin(), b.ay.end());
-      std::reverse(b.az.begin(), b.az.end());
-      std::reverse(b.stiffness_factor.begin(), b.stiffness_factor.end());
-      std::reverse(b.intact.begin(), b.intact.end());
-    }
+    if (shuffle) reverse_beams(m.beams);  // an unsorted store takes the explicit owner order
     Adjacency adj;
     adj.build(m.particles.size(), m.beams, block);
     EXPECT_EQ(adj.order.empty(), !shuffle);
@@ -169,17 +171,7 @@ TEST(BeamPass, ElasticEnergySummedOnTheWayIsTheEnergyPasssToTheBit) {
   for (const bool shuffle : {false, true}) {
     for (const int threads : {1, 2}) {
       Model m = deformed_block(30.0);
-      if (shuffle) {  // the explicit owner order
-        BeamStore& b = m.beams;
-        std::reverse(b.i.begin(), b.i.end());
-        std::reverse(b.j.begin(), b.j.end());
-        std::reverse(b.rest_length.begin(), b.rest_length.end());
-        std::reverse(b.ax.begin(), b.ax.end());
-        std::reverse(b.ay.begin(), b.ay.end());
-        std::reverse(b.az.begin(), b.az.end());
-        std::reverse(b.stiffness_factor.begin(), b.stiffness_factor.end());
-        std::reverse(b.intact.begin(), b.intact.end());
-      }
+      if (shuffle) reverse_beams(m.beams);  // the explicit owner order
       // Uneven stiffness factors, so a rounding of their product with the section shows.
       for (std::size_t k = 0; k < m.beams.size(); ++k)
         m.beams.stiffness_factor[k] = 1.0f + 0.37f * static_cast<float>(k % 7);
