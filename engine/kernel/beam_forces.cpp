@@ -211,8 +211,8 @@ BeamPassTotals beam_pass_impl(Model& m, const Adjacency& adj, bool allow_fractur
         const bool local = std::size_t{j} - p0 < span;  // p0 ≤ j < p1
         if constexpr (kHandOver) {
           if (std::size_t{j} - p0 >= block)  // j in another block (p0 starts a block)
-            hand[slot[next_crossing++]] = {ch.fx[l],  ch.fy[l],  ch.fz[l],   ch.tjx[l],
-                                           ch.tjy[l], ch.tjz[l], ch.state[l]};
+            hand[slot[next_crossing++]] = {ch.fx[l],  ch.fy[l],  ch.fz[l],    ch.tjx[l],
+                                           ch.tjy[l], ch.tjz[l], ch.state[l], j};
         }
         if (ch.state[l] != kLaneLoaded) {
           if (ch.state[l] == kLaneBreaksNow)
@@ -257,6 +257,7 @@ BeamPassTotals beam_pass_impl(Model& m, const Adjacency& adj, bool allow_fractur
     std::uint32_t* const tg = tags;
     const std::uint32_t* const i_of = bi;
     const std::size_t own0 = m.owned_begin(), owned = m.owned_end() - m.owned_begin();
+    const bool owns_all = own0 == 0 && owned == p.size();  // one process: no ghost owners
     BeamChunk ch;
     BeamChunkDamping dm;
     for (std::uint32_t a0 = x0; a0 < x1; a0 += kBeamChunk) {
@@ -265,12 +266,13 @@ BeamPassTotals beam_pass_impl(Model& m, const Adjacency& adj, bool allow_fractur
         // Owners all here: phase 1 handed over their numbers (the ones a second evaluation
         // would give), applied in the same order.
         bool all_owned = true;
-        for (int l = 0; l < count; ++l)
-          all_owned &= std::size_t{i_of[in_ids[a0 + l]]} - own0 < owned;
+        if (!owns_all)
+          for (int l = 0; l < count; ++l)
+            all_owned &= std::size_t{i_of[in_ids[a0 + l]]} - own0 < owned;
         if (all_owned) {
           for (int l = 0; l < count; ++l) {
             const CrossingLoads& h = handed[a0 + l];
-            const std::uint32_t j = j_of[in_ids[a0 + l]];
+            const std::uint32_t j = h.j;
             if (h.state != kLaneLoaded) {
               tg[j] |= tag::lost_beam;
               continue;

@@ -153,6 +153,7 @@ struct CrossingLoads {
   double fx, fy, fz;  ///< force on end i (j gets −f)
   double tx, ty, tz;  ///< torque on end j
   std::int32_t state;  ///< BeamLaneState
+  std::uint32_t j;     ///< the j end (in the padding: the j side needs no beam lookup)
 };
 /// Buffers the beam pass reuses from step to step (one per simulation).
 struct BeamPassScratch {
