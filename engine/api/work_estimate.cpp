@@ -97,9 +97,10 @@ double patch_dt_crit_s(const json& job) {
 
 double estimate_run_bytes(const SceneEstimate& e) {
   // Contacts: ~170 B per candidate particle (pair entries with their joining beam, cell-ordered
-  // coordinate copies), 48 B of dissipative load sums and 8 B per grid cell, counted as if every
-  // particle were a candidate. The builder's temporaries are about one more particle set.
-  constexpr double kContactBytesPerParticle = 170 + 48 + 8;
+  // coordinate copies), 48 B of dissipative load sums, 9 B of pair energy and touching flag, and
+  // 8 B per grid cell, counted as if every particle were a candidate. The builder's temporaries
+  // are about one more particle set.
+  constexpr double kContactBytesPerParticle = 170 + 48 + 9 + 8;
   const double per_particle = 2.0 * ParticleStore::bytes_per_particle() +
                               Adjacency::bytes_per_particle() + kContactBytesPerParticle;
   const double per_beam = BeamStore::bytes_per_beam() + Adjacency::max_bytes_per_beam();
