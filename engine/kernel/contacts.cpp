@@ -442,8 +442,8 @@ ContactStepStats Contacts::add_forces(Model& m, const Adjacency& adj, bool beams
   touching_.resize(members_.size());
   ContactStepStats s = blocked_reduce<ContactStepStats>(members_.size(), [&](std::size_t m0,
                                                                              std::size_t m1) {
-    // Every array through a local pointer, the bond test spelled out: the compiler otherwise
-    // reloads each data pointer through the closure for every list entry.
+    // Every array through a local pointer (bonded_by takes the intact flags as one): the
+    // compiler otherwise reloads each data pointer through the closure for every list entry.
     const double *const px = p.px.data(), *const py = p.py.data(), *const pz = p.pz.data(),
                  *const rad = p.radius.data();
     const std::uint8_t* const intact = m.beams.intact.data();

@@ -58,12 +58,12 @@ RunOutcome run_until(Simulation& sim, const RunLoopSettings& s, const RunOutcome
     if (sim.steps() == 0) sim.start();
     if (!check() || !hook()) return out;
   }
+  auto checked = [&](std::uint64_t n) { return n % every == 0 || n == total; };
   while (sim.steps() < total) {
     const std::uint64_t next = sim.steps() + 1;
-    if (next % every == 0 || next == total || (s.energy_wanted_at && s.energy_wanted_at(next)))
-      sim.request_energy_account();
+    if (checked(next) || (s.energy_wanted_at && s.energy_wanted_at(next))) sim.request_energy_account();
     sim.step();
-    if ((sim.steps() % every == 0 || sim.steps() == total) && !check()) return out;
+    if (checked(sim.steps()) && !check()) return out;
     if (!hook()) return out;
   }
   return out;

@@ -40,8 +40,8 @@ void Simulation::compute_forces() {
       beam_pass(model_, adj_, settings_.fracture && started_,
                 settings_.contacts ? contacts_.parameters().stiffness_N_m : 0.0, &bond_damping_,
                 &beam_scratch_, energy_requested_);
-  if (energy_requested_) beam_energy_J_ = s.elastic_energy_J;
-  beam_energy_current_ = energy_requested_;
+  beam_energy_J_ = s.elastic_energy_J;
+  beam_energy_summed_ = energy_requested_;
   energy_requested_ = false;
   if (exchange_) exchange_->refresh_ghost_tags(model_);
   contact_onset_J_ += s.contact_onset_J;
@@ -62,11 +62,11 @@ void Simulation::compute_forces() {
   }
   for (auto& l : loads_) l->apply(time_s_, model_.particles);
   if (settings_.contacts) contact_rate_ = contacts_.dissipative_load_rate_sum(model_);
-  contact_energy_current_ = settings_.contacts;
+  forces_current_ = true;
 }
 
 void Simulation::renumber(const ParticleRenumbering& r) {
-  contact_energy_current_ = beam_energy_current_ = false;
+  forces_current_ = false;
   adj_.build(model_.particles.size(), model_.beams);
   if (!bond_damping_.fx.empty()) bond_damping_.resize(model_.particles.size());
   contacts_.reset();
@@ -176,8 +176,7 @@ void Simulation::compact_beams() {
 
 void Simulation::step() {
   if (!started_) start();
-  // The drift moves what the last passes saw.
-  contact_energy_current_ = beam_energy_current_ = false;
+  forces_current_ = false;  // the drift moves what the last passes saw
   const KickSums first = kick_drift();
   damping_dissipated_J_ += first.mass_damping_J;
   bond_damping_dissipated_J_ += first.bond_damping_J;
@@ -236,10 +235,12 @@ EnergyAccount Simulation::energy() {
   std::vector<ExactSum> sums(kLoads + loads_.size());
   sums[kTranslational] = k.translational;
   sums[kRotational] = k.rotational;
-  sums[kBeam] = beam_energy_current_ ? beam_energy_J_ : owned_beam_elastic_energy(model_, adj_);
+  // What the last passes met on their way, while nothing has moved since them.
+  sums[kBeam] = forces_current_ && beam_energy_summed_ ? beam_energy_J_
+                                                        : owned_beam_elastic_energy(model_, adj_);
   if (settings_.contacts)
-    sums[kContact] = contact_energy_current_ ? contacts_.last_elastic_energy_sum()
-                                             : contacts_.elastic_energy_sum(model_, adj_);
+    sums[kContact] = forces_current_ ? contacts_.last_elastic_energy_sum()
+                                     : contacts_.elastic_energy_sum(model_, adj_);
   sums[kDamping] = damping_dissipated_J_;
   sums[kBondDamping] = bond_damping_dissipated_J_;
   sums[kContactPower] = contact_power_kicks_W_;

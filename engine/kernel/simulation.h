@@ -166,12 +166,11 @@ class Simulation {
   double initial_total_J_ = 0;
   double energy_scale_J_ = 0;
   bool started_ = false;
-  /// The positions are still those of the last contact pass, so its pair energies are the
-  /// contact account (energy() after a step, the usual case, then skips a second pass).
-  bool contact_energy_current_ = false;
-  /// The same for the beams: the last beam pass summed their energy (request_energy_account)
-  /// and nothing has moved since.
-  bool energy_requested_ = false, beam_energy_current_ = false;
+  /// Nothing has moved since the last force passes (compute_forces), so the pair energies the
+  /// contact pass met, and the beam energy the beam pass summed when it was asked to
+  /// (request_energy_account), are the accounts: energy() after a step needs no pass of its own.
+  bool forces_current_ = false;
+  bool energy_requested_ = false, beam_energy_summed_ = false;
   ExactSum beam_energy_J_;
 };
 

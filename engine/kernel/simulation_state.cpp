@@ -45,7 +45,7 @@ void Simulation::restore(SimulationState s) {
     r.expect_end();
   }
   contacts_.restore_list_state(std::move(s.contacts));
-  contact_energy_current_ = beam_energy_current_ = false;
+  forces_current_ = false;
   adj_.build(model_.particles.size(), model_.beams);
   pair_fields(s, *this, [](const auto& from, auto& to) { to = from; });
   // Over ranks: rank 0 holds the whole count until the next energy account sums the shares.
